@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.25)
+project(SphereMesh VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Sphere-mesh collision proxies: builder, runtime, editor")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SPHEREMESH_BUILD_BUILDER "Build the builder library and the spheremesh CLI (needs OpenMesh)" ON)
+option(SPHEREMESH_BUILD_GUI "Build the viewer, editor and windowed demos (needs OpenGL, GLFW, ImGui)" ON)
+option(SPHEREMESH_BUILD_TESTS "Build the Google Test suite" ON)
+option(SPHEREMESH_BUILD_BENCHMARKS "Build the Google Benchmark programs (Bullet as the peer)" ON)
+option(SPHEREMESH_WERROR "Treat warnings as errors" OFF)
+set(SPHEREMESH_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+add_compile_options(-Wall -Wextra)
+if(SPHEREMESH_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(SPHEREMESH_SANITIZE)
+  add_compile_options(-fsanitize=${SPHEREMESH_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SPHEREMESH_SANITIZE})
+endif()
+
+find_package(glm REQUIRED CONFIG)
+find_package(TinyGLTF REQUIRED CONFIG)
+if(SPHEREMESH_BUILD_BUILDER)
+  find_package(OpenMesh REQUIRED CONFIG)
+endif()
+
+add_subdirectory(runtime)
+if(SPHEREMESH_BUILD_BUILDER)
+  add_subdirectory(builder)
+endif()
+if(SPHEREMESH_BUILD_GUI)
+  find_package(OpenGL)
+  find_package(glfw3 CONFIG)
+  find_package(PkgConfig)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(IMGUI IMPORTED_TARGET imgui)
+  endif()
+  if(OPENGL_FOUND AND glfw3_FOUND AND IMGUI_FOUND)
+    foreach(dir editor demos)
+      if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+        add_subdirectory(${dir})
+      endif()
+    endforeach()
+  else()
+    message(STATUS "GUI parts left out: OpenGL, glfw3 or imgui not found")
+  endif()
+endif()
+if(SPHEREMESH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SPHEREMESH_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
+  add_subdirectory(benchmarks)
+endif()
+
+# Install and export: a game project does find_package(SphereMesh) and links
+# SphereMesh::runtime (or SphereMesh::builder).
+install(EXPORT SphereMeshTargets NAMESPACE SphereMesh::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/SphereMesh)
+configure_package_config_file(cmake/SphereMeshConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/SphereMeshConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/SphereMesh)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/SphereMeshConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/SphereMeshConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/SphereMeshConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/SphereMesh)
