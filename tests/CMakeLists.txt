@@ -22,3 +22,19 @@ foreach(src ${test_sources})
     SPHEREMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The installed package works for a consumer project (find_package + one target).
+add_test(NAME install_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                 -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DWORK_DIR=${CMAKE_BINARY_DIR}/consumer-test
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+
+# The command-line tool: every subcommand's success and failure paths (one clear line, exit
+# status, no partial output), driven by a shell script against the built binary.
+if(TARGET spheremesh)
+  add_test(NAME cli
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:spheremesh>
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cli-test)
+  set_tests_properties(cli PROPERTIES TIMEOUT 600)
+endif()
