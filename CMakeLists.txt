@@ -21,6 +21,10 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 add_compile_options(-Wall -Wextra)
+# GCC 12's -Wrestrict misfires inside libstdc++'s std::string concatenation (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(SPHEREMESH_WERROR)
   add_compile_options(-Werror)
 endif()

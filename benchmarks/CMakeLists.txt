@@ -1,7 +1,17 @@
 # Google Benchmark programs, one file per hot path (bench_<path>.cpp), peers
 # (Bullet) side by side in the same binary so ratios hold on a noisy machine.
 find_package(benchmark REQUIRED CONFIG)
+# Debian's BulletConfig.cmake gives paths relative to BULLET_ROOT_DIR and plain
+# library names; make them absolute here.
 find_package(Bullet CONFIG)
+if(BULLET_FOUND)
+  set(bullet_include ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
+  set(bullet_libs "")
+  foreach(lib ${BULLET_LIBRARIES})
+    find_library(bullet_${lib} ${lib} HINTS ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS} REQUIRED)
+    list(APPEND bullet_libs ${bullet_${lib}})
+  endforeach()
+endif()
 
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 foreach(src ${bench_sources})
@@ -14,9 +24,9 @@ foreach(src ${bench_sources})
   if(TARGET SphereMesh::builder)
     target_link_libraries(${name} PRIVATE SphereMesh::builder)
   endif()
-  if(Bullet_FOUND OR BULLET_FOUND)
-    target_include_directories(${name} PRIVATE ${BULLET_INCLUDE_DIRS} ${BULLET_INCLUDE_DIR})
-    target_link_libraries(${name} PRIVATE ${BULLET_LIBRARIES})
+  if(BULLET_FOUND)
+    target_include_directories(${name} SYSTEM PRIVATE ${bullet_include})
+    target_link_libraries(${name} PRIVATE ${bullet_libs})
     target_compile_definitions(${name} PRIVATE SPHEREMESH_HAVE_BULLET=1)
   endif()
   target_compile_definitions(${name} PRIVATE
