@@ -1,0 +1,114 @@
+#pragma once
+/// @file primitive.h
+/// Exact geometry of the three sphere-mesh primitives: sphere, round cone (segment) and wedge
+/// (triangle), each the convex hull of its corner spheres. Constants are precomputed once by the
+/// make*() functions; queries are float and allocation-free. Formulas: DESIGN.md, "Exact
+/// geometry" (round cone after Quilez's round-cone distance; wedge after Thiery et al. 2013 and
+/// libigl's SphereMeshWedge).
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+
+#include <glm/vec3.hpp>
+
+#include "spheremesh/bvh.h"
+#include "spheremesh/sphere_mesh.h"
+
+namespace spheremesh {
+
+/// What a primitive is.
+enum class PrimitiveKind : uint8_t {
+  Sphere,     ///< One corner: a ball.
+  RoundCone,  ///< Two corners: a round cone (tapered capsule).
+  Wedge,      ///< Three corners: a wedge (sphere-swept triangle).
+};
+
+/// Precomputed constants of a round cone (c0, r0)-(c1, r1) with |r1 - r0| < L (DESIGN.md).
+struct RoundConeData {
+  glm::vec3 c0{0.0f};          ///< Centre of corner 0.
+  float r0 = 0.0f;             ///< Radius of corner 0.
+  glm::vec3 axis{0.0f};        ///< u = (c1 - c0) / L.
+  float length = 0.0f;         ///< L = |c1 - c0| (> |dr|).
+  float invLength = 0.0f;      ///< 1 / L.
+  float dr = 0.0f;             ///< r1 - r0.
+  float slope = 0.0f;          ///< Tangent-slope factor dr / sqrt(L^2 - dr^2).
+  glm::vec3 sideNormal{0.0f};  ///< A fixed unit outward normal of the lateral surface (for points
+                               ///< on the axis, where the radial direction is undefined).
+};
+
+/// A sphere-mesh primitive, ready for queries. Degenerate input is reduced at construction, so
+/// `kind` and `corners` describe what is evaluated: a round cone whose end sphere contains the
+/// other is a Sphere; a wedge with one corner sphere containing the rest is a Sphere, one with an
+/// edge cone containing the third sphere is a RoundCone; a wedge with no tangent plane or with
+/// collinear or coincident centres stays a Wedge with hasTangentPlanes == false and is evaluated
+/// as the union of its three edge cones.
+struct Primitive {
+  PrimitiveKind kind = PrimitiveKind::Sphere;         ///< What is evaluated (after reduction).
+  PrimitiveKind elementKind = PrimitiveKind::Sphere;  ///< What it was made from (make*()).
+  uint8_t cornerCount = 1;                            ///< Corners of `kind`: 1, 2 or 3.
+  bool hasTangentPlanes = false;    ///< Wedge: the two tangent planes exist (|n_par| < 1).
+  std::array<Sphere, 3> corners{};  ///< The evaluated corner spheres (first cornerCount are used).
+
+  /// Wedge edge cones (edges 01, 12, 20), for kind == Wedge; cones[0] is the cone of a
+  /// RoundCone. An edge whose end sphere contains the other has length 0 and acts as that sphere.
+  std::array<RoundConeData, 3> cones{};
+
+  // Wedge with tangent planes (DESIGN.md): offsets from corners[0].
+  glm::vec3 nPlus{0.0f};        ///< n+ = n_par + sqrt(1 - |n_par|^2) m (unit).
+  glm::vec3 nMinus{0.0f};       ///< n- = n_par - sqrt(1 - |n_par|^2) m (unit).
+  glm::vec3 planeNormal{0.0f};  ///< m: unit normal of the centre triangle (e1 x e2 direction).
+  glm::vec3 dual1{0.0f};     ///< In-plane dual of e1 (dual1.e1 = 1, dual1.e2 = 0): barycentric w1.
+  glm::vec3 dual2{0.0f};     ///< In-plane dual of e2: barycentric w2.
+  float nParA = 0.0f;        ///< a of n_par = a e1 + b e2 (the Gram system solution).
+  float nParB = 0.0f;        ///< b of n_par = a e1 + b e2.
+  float invSinPlane = 0.0f;  ///< 1 / sqrt(1 - |n_par|^2), the oblique-projection scale.
+
+  /// Bounding sphere (cheap lower bound: signedDistance >= |p - center| - radius).
+  Sphere boundingSphere{};
+};
+
+/// Result of closest(): signed distance, closest boundary point and outward unit normal there.
+struct ClosestPoint {
+  float distance = 0.0f;               ///< Signed distance (negative inside).
+  glm::vec3 point{0.0f};               ///< Closest point on the primitive's boundary.
+  glm::vec3 normal{0.0f, 0.0f, 1.0f};  ///< Outward unit normal at point; p = point + distance *
+                                       ///< normal. Deterministic where p - point vanishes.
+};
+
+/// The two tangent triangles of a wedge, corners c_i + r_i n+ and c_i + r_i n-.
+struct TangentTriangles {
+  std::array<glm::vec3, 3> plus;   ///< Triangle on the n+ plane (same corner order).
+  std::array<glm::vec3, 3> minus;  ///< Triangle on the n- plane.
+};
+
+/// A sphere primitive.
+Primitive makeSphere(const Sphere& s);
+/// A round cone over two spheres (reduces to a sphere when one contains the other).
+Primitive makeRoundCone(const Sphere& a, const Sphere& b);
+/// A wedge over three spheres (reduces as described at Primitive).
+Primitive makeWedge(const Sphere& a, const Sphere& b, const Sphere& c);
+
+/// Exact signed distance from @p p to the primitive's solid (negative inside).
+float signedDistance(const Primitive& prim, glm::vec3 p);
+/// Signed distance, closest boundary point and outward normal for @p p.
+ClosestPoint closest(const Primitive& prim, glm::vec3 p);
+/// True when @p p is strictly inside (signed distance < 0).
+bool contains(const Primitive& prim, glm::vec3 p);
+/// Axis-aligned bounds (the hull of the corner spheres' boxes: tight for spheres and cones).
+Aabb bounds(const Primitive& prim);
+/// The evaluated corner spheres (cornerCount of them).
+std::span<const Sphere> cornerSpheres(const Primitive& prim);
+/// The tangent triangles of a wedge with tangent planes; nothing otherwise.
+std::optional<TangentTriangles> tangentTriangles(const Primitive& prim);
+/// Support point in direction @p dir (for GJK): the farthest point of the solid along @p dir,
+/// argmax over corners of c_i . d + r_i |d| (DESIGN.md); a corner centre when @p dir is zero.
+glm::vec3 support(const Primitive& prim, glm::vec3 dir);
+
+/// Signed distance to a round cone given by its constants (also the edge cones of a wedge).
+float signedDistance(const RoundConeData& cone, glm::vec3 p);
+/// closest() for a round cone given by its constants.
+ClosestPoint closest(const RoundConeData& cone, glm::vec3 p);
+
+}  // namespace spheremesh

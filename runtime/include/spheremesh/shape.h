@@ -1,0 +1,80 @@
+#pragma once
+/// @file shape.h
+/// A compiled sphere-mesh: its primitives and a BVH over them, for distance, closest-point,
+/// containment and boundary-projection queries. Immutable after construction (share it as
+/// std::shared_ptr<const Shape>); every const method is thread-safe (no mutable caches).
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "spheremesh/bvh.h"
+#include "spheremesh/primitive.h"
+#include "spheremesh/sphere_mesh.h"
+
+namespace spheremesh {
+
+/// Result of Shape::closest().
+struct ShapeClosest {
+  float distance = 0.0f;               ///< Signed distance to the union (negative inside).
+  glm::vec3 point{0.0f};               ///< Closest boundary point of the nearest primitive.
+  glm::vec3 normal{0.0f, 0.0f, 1.0f};  ///< Outward unit normal of that primitive at point.
+  uint32_t primitive = 0;              ///< Index into Shape::primitives() of the nearest one.
+};
+
+/// Which element of the canonical sphere-mesh a primitive came from.
+struct PrimitiveSource {
+  PrimitiveKind element =
+      PrimitiveKind::Sphere;  ///< Sphere, segment (RoundCone) or triangle (Wedge).
+  uint32_t index = 0;         ///< Index into mesh().spheres, mesh().segments or mesh().triangles.
+};
+
+/// A sphere-mesh compiled for queries. Primitives are, in order: every sphere in no element (by
+/// sphere index), then the canonical segments, then the canonical triangles (see canonicalize());
+/// spheres that are corners of elements are not separate primitives.
+class Shape {
+ public:
+  /// Compiles @p mesh: validateOrThrow(), canonicalize(), one primitive per element and isolated
+  /// sphere, then the BVH. Throws spheremesh::Error for an invalid or empty mesh.
+  explicit Shape(const SphereMesh& mesh);
+
+  /// Exact signed distance from @p p to the solid (the minimum over primitives).
+  float signedDistance(glm::vec3 p) const;
+  /// Signed distance, and closest point and normal of the nearest primitive.
+  ShapeClosest closest(glm::vec3 p) const;
+  /// True when some primitive strictly contains @p p.
+  bool contains(glm::vec3 p) const;
+  /// Moves @p p onto the boundary of the union: a point outside goes to its closest boundary
+  /// point; a point inside is projected out of the primitive it is shallowest in, repeatedly,
+  /// until no primitive contains it (Tkach et al. 2016; the seed paper, section 5), with a bounded
+  /// number of steps and a march along the last normal as the fallback. The result is on the
+  /// boundary up to boundaryTolerance().
+  glm::vec3 projectToBoundary(glm::vec3 p) const;
+  /// Signed distances of @p points into @p out (same size; asserted).
+  void signedDistances(std::span<const glm::vec3> points, std::span<float> out) const;
+
+  /// The primitives, in the order described at the class.
+  const std::vector<Primitive>& primitives() const { return primitives_; }
+  /// Where primitive @p i came from in mesh().
+  PrimitiveSource source(uint32_t i) const { return sources_[i]; }
+  /// The canonical sphere-mesh the shape was compiled from.
+  const SphereMesh& mesh() const { return mesh_; }
+  /// The BVH over the primitives' boxes (item i = primitive i).
+  const Bvh& bvh() const { return bvh_; }
+  /// Bounds of the solid.
+  Aabb bounds() const { return bvh_.bounds(); }
+  /// Distance within which projectToBoundary() counts a point as on the boundary: a small
+  /// multiple of float precision at the shape's scale.
+  float boundaryTolerance() const { return tolerance_; }
+
+ private:
+  SphereMesh mesh_;
+  std::vector<Primitive> primitives_;
+  std::vector<PrimitiveSource> sources_;
+  Bvh bvh_;
+  float tolerance_ = 0.0f;
+};
+
+}  // namespace spheremesh
