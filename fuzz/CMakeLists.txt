@@ -1,0 +1,16 @@
+# libFuzzer targets, one per reader plus validation+query (issue: reliability). Built only with
+# clang and -DSPHEREMESH_FUZZ=ON; scripts/fuzz.sh runs each for a bounded time.
+file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
+foreach(src ${fuzz_sources})
+  get_filename_component(name ${src} NAME_WE)
+  if(name MATCHES "^fuzz_builder" AND NOT TARGET SphereMesh::builder)
+    continue()
+  endif()
+  add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${name} PRIVATE SphereMesh::runtime)
+  if(name MATCHES "^fuzz_builder")
+    target_link_libraries(${name} PRIVATE SphereMesh::builder)
+  endif()
+endforeach()

@@ -1,0 +1,50 @@
+// libFuzzer target: validation plus the exact queries. The input is read as a `.sphere-mesh`
+// text; when it is valid, a Shape is compiled and queried at points spread over and around its
+// bounds; every answer must be finite and the closest point must lie on the boundary.
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string_view>
+
+#include "spheremesh/error.h"
+#include "spheremesh/shape.h"
+#include "spheremesh/sphere_mesh_io.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  std::string_view text(reinterpret_cast<const char*>(data), size);
+  spheremesh::SphereMesh mesh;
+  try {
+    mesh = spheremesh::parseSphereMeshText(text, "fuzz");
+  } catch (const spheremesh::Error&) {
+    return 0;
+  }
+  if (mesh.empty() || mesh.spheres.size() > 64) return 0;
+  spheremesh::Bounds box = spheremesh::solidBounds(mesh);
+  glm::vec3 extent = box.max - box.min;
+  float scale = std::max(std::max(extent.x, extent.y), std::max(extent.z, 1e-3f));
+  // Huge coordinates make float answers meaningless; the fuzzer explores geometry, not range.
+  if (!std::isfinite(scale) || scale > 1e6f) return 0;
+  spheremesh::Shape shape(mesh);
+  uint32_t state = 12345u + static_cast<uint32_t>(size);
+  auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return float(state >> 8) / float(1 << 24);
+  };
+  for (int i = 0; i < 32; ++i) {
+    glm::vec3 p = box.min - 0.5f * extent + 2.0f * extent * glm::vec3(next(), next(), next());
+    spheremesh::ShapeClosest c = shape.closest(p);
+    if (!std::isfinite(c.distance) || !std::isfinite(c.point.x) || !std::isfinite(c.normal.x)) {
+      std::fprintf(stderr, "non-finite query answer\n");
+      std::abort();
+    }
+    // Outside, the nearest primitive's closest point is the union's; inside, projection is.
+    glm::vec3 q = c.distance > 0.0f ? c.point : shape.projectToBoundary(p);
+    float onBoundary = std::fabs(shape.signedDistance(q));
+    if (!std::isfinite(onBoundary) || onBoundary > 1e-3f * scale) {
+      std::fprintf(stderr, "closest point is %g off the boundary (scale %g)\n", onBoundary, scale);
+      std::abort();
+    }
+  }
+  return 0;
+}
