@@ -27,15 +27,17 @@ enum class PrimitiveKind : uint8_t {
 
 /// Precomputed constants of a round cone (c0, r0)-(c1, r1) with |r1 - r0| < L (DESIGN.md).
 struct RoundConeData {
-  glm::vec3 c0{0.0f};          ///< Centre of corner 0.
-  float r0 = 0.0f;             ///< Radius of corner 0.
-  glm::vec3 axis{0.0f};        ///< u = (c1 - c0) / L.
-  float length = 0.0f;         ///< L = |c1 - c0| (> |dr|).
-  float invLength = 0.0f;      ///< 1 / L.
-  float dr = 0.0f;             ///< r1 - r0.
-  float slope = 0.0f;          ///< Tangent-slope factor dr / sqrt(L^2 - dr^2).
-  glm::vec3 sideNormal{0.0f};  ///< A fixed unit outward normal of the lateral surface (for points
-                               ///< on the axis, where the radial direction is undefined).
+  glm::vec3 c0{0.0f};      ///< Centre of corner 0.
+  float r0 = 0.0f;         ///< Radius of corner 0.
+  glm::vec3 axis{0.0f};    ///< u = (c1 - c0) / L.
+  float length = 0.0f;     ///< L = |c1 - c0| (> |dr|).
+  float invLength = 0.0f;  ///< 1 / L.
+  float dr = 0.0f;         ///< r1 - r0.
+  float slope = 0.0f;      ///< Tangent-slope factor dr / sqrt(L^2 - dr^2).
+  glm::vec3 perp{0.0f};    ///< A fixed unit vector perpendicular to the axis: the radial
+                           ///< direction used for points on the axis, where it is undefined.
+                           ///< A cone of length 0 (a wedge edge reduced to a sphere) is the
+                           ///< sphere (c0, r0).
 };
 
 /// A sphere-mesh primitive, ready for queries. Degenerate input is reduced at construction, so
