@@ -85,16 +85,26 @@ std::vector<Command>& commands() {
   return all;
 }
 
-bool stdoutIsTerminal() { return ::isatty(STDOUT_FILENO) != 0; }
+bool stdoutIsTerminal() {
+  return ::isatty(STDOUT_FILENO) != 0;
+}
 
 std::string jsonString(const std::string& s) {
   std::string out = "\"";
   for (unsigned char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (c < 0x20) {
           char buf[8];

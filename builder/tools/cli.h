@@ -42,9 +42,9 @@ class Args {
 
 /// A subcommand: its name, one-line summary, full help text, and entry point.
 struct Command {
-  std::string name;                                          ///< e.g. "info".
-  std::string summary;                                       ///< One line for the overview.
-  std::string help;                                          ///< Usage and options.
+  std::string name;                                         ///< e.g. "info".
+  std::string summary;                                      ///< One line for the overview.
+  std::string help;                                         ///< Usage and options.
   std::function<int(const std::vector<std::string>&)> run;  ///< Arguments after the name.
 };
 

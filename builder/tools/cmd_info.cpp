@@ -47,8 +47,8 @@ int run(const std::vector<std::string>& argv) {
         "\"canonical_triangles\": %zu, \"bounds_min\": [%.9g, %.9g, %.9g], "
         "\"bounds_max\": [%.9g, %.9g, %.9g], \"radius_min\": %.9g, \"radius_max\": %.9g}\n",
         jsonString(path).c_str(), canonical ? "true" : "false", counts.spheres, counts.segments,
-        counts.triangles, counts.isolated, canon.segments.size(), canon.triangles.size(),
-        box.min.x, box.min.y, box.min.z, box.max.x, box.max.y, box.max.z, rmin, rmax);
+        counts.triangles, counts.isolated, canon.segments.size(), canon.triangles.size(), box.min.x,
+        box.min.y, box.min.z, box.max.x, box.max.y, box.max.z, rmin, rmax);
     return 0;
   }
   std::printf("file       %s\n", path.c_str());

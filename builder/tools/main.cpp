@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -28,8 +28,7 @@ void printOverview() {
   std::printf("usage: spheremesh <command> [options]\n\ncommands:\n");
   auto all = spheremesh::cli::commands();
   std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
-  for (const auto& c : all)
-    std::printf("  %-10s %s\n", c.name.c_str(), c.summary.c_str());
+  for (const auto& c : all) std::printf("  %-10s %s\n", c.name.c_str(), c.summary.c_str());
   for (const char* name : {"view", "edit", "cloth", "rigid"})
     if (!externalCommand(name).empty())
       std::printf("  %-10s (program spheremesh-%s; see its --help)\n", name, name);
