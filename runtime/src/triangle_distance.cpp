@@ -1,0 +1,122 @@
+// Point-triangle distance after Ericson, "Real-Time Collision Detection" (2005), 5.1.5
+// (ClosestPtPointTriangle), and a nearest-triangle BVH over a mesh.
+#include "spheremesh/triangle_distance.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+
+namespace spheremesh {
+namespace {
+
+using dvec3 = glm::dvec3;
+
+dvec3 closestOnSegmentD(const dvec3& p, const dvec3& a, const dvec3& b) {
+  const dvec3 ab = b - a;
+  const double len2 = glm::dot(ab, ab);
+  if (len2 <= 0.0) return a;
+  const double t = std::clamp(glm::dot(p - a, ab) / len2, 0.0, 1.0);
+  return a + t * ab;
+}
+
+dvec3 closestOnTriangleD(const dvec3& p, const dvec3& a, const dvec3& b, const dvec3& c) {
+  const dvec3 ab = b - a, ac = c - a, bc = c - b;
+  const dvec3 n = glm::cross(ab, ac);
+  const double n2 = glm::dot(n, n);
+  // Degenerate (collinear or coincident corners): the triangle is its edges' union. The bound
+  // is relative (sine of the corner angle below 1e-10), so it does not depend on scale; below
+  // it the triangle is within 1e-10 edge lengths of a segment.
+  const double scale = glm::dot(ab, ab) * glm::dot(ac, ac);
+  if (!(n2 > 1e-20 * scale)) {
+    const dvec3 q0 = closestOnSegmentD(p, a, b);
+    const dvec3 q1 = closestOnSegmentD(p, b, c);
+    const dvec3 q2 = closestOnSegmentD(p, c, a);
+    const double d0 = glm::dot(p - q0, p - q0), d1 = glm::dot(p - q1, p - q1),
+                 d2 = glm::dot(p - q2, p - q2);
+    if (d0 <= d1 && d0 <= d2) return q0;
+    return d1 <= d2 ? q1 : q2;
+  }
+
+  // Vertex and edge Voronoi regions (Ericson 5.1.5). With a non-zero area every edge has a
+  // non-zero length, so the divisions below are safe.
+  const dvec3 ap = p - a;
+  const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const dvec3 bp = p - b;
+  const double d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + (d1 / (d1 - d3)) * ab;
+  const dvec3 cp = p - c;
+  const double d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * bc;
+  // Face region. Ericson weights the corners by va, vb, vc over their sum; that sum loses
+  // digits to cancellation on needles, whereas dropping the normal component does not.
+  return p - (glm::dot(n, ap) / n2) * n;
+}
+
+}  // namespace
+
+glm::vec3 closestPointOnSegment(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b) {
+  return glm::vec3(closestOnSegmentD(dvec3(p), dvec3(a), dvec3(b)));
+}
+
+glm::vec3 closestPointOnTriangle(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b,
+                                 const glm::vec3& c) {
+  return glm::vec3(closestOnTriangleD(dvec3(p), dvec3(a), dvec3(b), dvec3(c)));
+}
+
+float pointTriangleDistanceSquared(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b,
+                                   const glm::vec3& c) {
+  const dvec3 pd(p);
+  const dvec3 q = closestOnTriangleD(pd, dvec3(a), dvec3(b), dvec3(c));
+  return float(glm::dot(pd - q, pd - q));
+}
+
+TriangleMeshDistance::TriangleMeshDistance(const TriangleMesh& mesh) {
+  const size_t n = mesh.triangles.size();
+  corners_.resize(3 * n);
+  std::vector<Aabb> boxes(n);
+  for (size_t i = 0; i < n; ++i) {
+    const glm::uvec3& t = mesh.triangles[i];
+    for (int k = 0; k < 3; ++k) {
+      corners_[3 * i + k] = mesh.positions[t[k]];
+      boxes[i].grow(corners_[3 * i + k]);
+    }
+  }
+  // Leaves of a few triangles: the exact test costs about as much as a box test.
+  BvhSettings settings;
+  settings.maxLeafSize = 4;
+  bvh_ = Bvh::build(boxes, settings);
+}
+
+TriangleHit TriangleMeshDistance::nearest(const glm::vec3& p) const {
+  TriangleHit hit;
+  uint32_t best = UINT32_MAX;
+  // The box's signed distance never exceeds the distance to a triangle inside it, which is the
+  // pruning bound Bvh::nearest() requires.
+  const float d = bvh_.nearest(
+      p,
+      [&](uint32_t t, float) {
+        const size_t s = 3 * size_t(t);
+        return std::sqrt(
+            pointTriangleDistanceSquared(p, corners_[s], corners_[s + 1], corners_[s + 2]));
+      },
+      std::numeric_limits<float>::infinity(), &best);
+  if (best == UINT32_MAX) return hit;  // No faces, or a non-finite query point.
+  const size_t s = 3 * size_t(best);
+  hit.point = closestPointOnTriangle(p, corners_[s], corners_[s + 1], corners_[s + 2]);
+  hit.distance = d;
+  hit.triangle = best;
+  return hit;
+}
+
+}  // namespace spheremesh
