@@ -4,6 +4,7 @@
 #include "cli.h"
 #include "report.h"
 #include "spheremesh/assessment.h"
+#include "spheremesh/error.h"
 #include "spheremesh/mesh_input.h"
 #include "spheremesh/sphere_mesh_io.h"
 

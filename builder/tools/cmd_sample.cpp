@@ -3,6 +3,7 @@
 #include <string>
 
 #include "cli.h"
+#include "spheremesh/error.h"
 #include "spheremesh/file_util.h"
 #include "spheremesh/sampling.h"
 #include "spheremesh/shape.h"
