@@ -29,7 +29,7 @@ packages=(
   libglm-dev libopenmesh-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libglfw3-dev libgl-dev libimgui-dev libbullet-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang clang-format libclang-rt-14-dev
+  clang clang-format libclang-rt-14-dev python3
   xvfb xauth libgl1-mesa-dri mesa-utils
   libcgal-demo
 )
