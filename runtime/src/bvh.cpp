@@ -93,6 +93,8 @@ Bvh Bvh::build(std::span<const Aabb> boxes, const BvhSettings& settings) {
   bvh.nodes_.reserve(2 * bvh.items_.size());
   b.build(0, static_cast<uint32_t>(bvh.items_.size()), 0);
   bvh.nodes_.shrink_to_fit();
+  bvh.itemBoxes_.reserve(bvh.items_.size());
+  for (uint32_t item : bvh.items_) bvh.itemBoxes_.push_back(boxes[item]);
   return bvh;
 }
 

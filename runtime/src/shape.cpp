@@ -46,14 +46,20 @@ Shape::Shape(const SphereMesh& input) {
   }
   std::vector<Aabb> boxes;
   boxes.reserve(primitives_.size());
-  for (const Primitive& p : primitives_) boxes.push_back(spheremesh::bounds(p));
-  bvh_ = Bvh::build(boxes, {.maxLeafSize = 2});
+  for (const Primitive& p : primitives_) {
+    boxes.push_back(spheremesh::bounds(p));
+    bounds_.grow(boxes.back());
+  }
   // Float distances carry errors of a few ulps of the coordinates involved: scale the boundary
   // tolerance by the largest of the shape's size and its distance from the origin.
-  Aabb box = bvh_.bounds();
-  float scale = std::max({glm::length(box.extent()), std::abs(box.min.x), std::abs(box.min.y),
-                          std::abs(box.min.z), std::abs(box.max.x), std::abs(box.max.y),
-                          std::abs(box.max.z), 1e-20f});
+  float scale = std::max({glm::length(bounds_.extent()), std::abs(bounds_.min.x),
+                          std::abs(bounds_.min.y), std::abs(bounds_.min.z), std::abs(bounds_.max.x),
+                          std::abs(bounds_.max.y), std::abs(bounds_.max.z), 1e-20f});
+  // Pruning boxes grow by a few ulps so that the rounded box distance stays a lower bound of the
+  // rounded primitive distance.
+  const glm::vec3 pad(4e-7f * scale);
+  for (Aabb& b : boxes) b = {b.min - pad, b.max + pad};
+  bvh_ = Bvh::build(boxes, {.maxLeafSize = 2});
   tolerance_ = 4e-6f * scale;
 }
 

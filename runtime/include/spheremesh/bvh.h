@@ -116,6 +116,8 @@ class Bvh {
   const std::vector<Node>& nodes() const { return nodes_; }
   /// Item indices referenced by the leaves (each item exactly once).
   const std::vector<uint32_t>& items() const { return items_; }
+  /// The items' boxes, parallel to items() (kept so overlap queries test each item exactly).
+  const std::vector<Aabb>& itemBoxes() const { return itemBoxes_; }
   /// Box of everything (empty when there are no items).
   Aabb bounds() const { return nodes_.empty() ? Aabb{} : nodes_[0].box; }
   /// True when built over no items.
@@ -149,6 +151,7 @@ class Bvh {
 
   std::vector<Node> nodes_;
   std::vector<uint32_t> items_;
+  std::vector<Aabb> itemBoxes_;
 };
 
 // ---- template implementations ----------------------------------------------------------------
@@ -230,7 +233,7 @@ bool Bvh::query(Test&& test, Visit&& visit) const {
     if (test(n.box)) {
       if (n.leaf()) {
         for (uint32_t k = n.offset, end = n.offset + n.count; k < end; ++k)
-          if (!detail::callVisit(visit, items_[k])) return false;
+          if (test(itemBoxes_[k]) && !detail::callVisit(visit, items_[k])) return false;
       } else {
         stack[top++] = n.offset;
         node = node + 1;

@@ -61,10 +61,10 @@ class Shape {
   PrimitiveSource source(uint32_t i) const { return sources_[i]; }
   /// The canonical sphere-mesh the shape was compiled from.
   const SphereMesh& mesh() const { return mesh_; }
-  /// The BVH over the primitives' boxes (item i = primitive i).
+  /// The BVH over the primitives' boxes, padded by a few ulps (item i = primitive i).
   const Bvh& bvh() const { return bvh_; }
   /// Bounds of the solid.
-  Aabb bounds() const { return bvh_.bounds(); }
+  Aabb bounds() const { return bounds_; }
   /// Distance within which projectToBoundary() counts a point as on the boundary: a small
   /// multiple of float precision at the shape's scale.
   float boundaryTolerance() const { return tolerance_; }
@@ -74,6 +74,7 @@ class Shape {
   std::vector<Primitive> primitives_;
   std::vector<PrimitiveSource> sources_;
   Bvh bvh_;
+  Aabb bounds_;
   float tolerance_ = 0.0f;
 };
 
