@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <glm/geometric.hpp>
 
@@ -142,7 +143,9 @@ SqemMinimum sqemMinimize(const Sqem& q, const SqemMinimizeOptions& options) {
   // u = (t, r), c = a + t (b - a)), else the reference sphere.
   SqemMinimum best{options.referenceCenter, std::clamp(options.referenceRadius, 0.0, rMax), 0.0,
                    SqemSolution::Reference};
-  double bestValue = f.value(glm::dvec4(best.center, best.radius));
+  // With a segment, its best sphere wins even when the reference ties with it.
+  double bestValue = options.haveSegment ? std::numeric_limits<double>::infinity()
+                                         : f.value(glm::dvec4(best.center, best.radius));
   if (options.haveSegment) {
     const glm::dvec3 a = options.segmentA;
     const glm::dvec4 p1(options.segmentB - a, 0.0), p2(0.0, 0.0, 0.0, 1.0), s0(a, 0.0);
