@@ -2,6 +2,7 @@
 // vertex per sphere with a radius property, faces of 3 indices for triangles and of 2 for
 // segments, optionally a separate edge element. ASCII, binary little and big endian on read.
 
+#include <algorithm>
 #include <bit>
 #include <cstring>
 #include <string>
@@ -105,7 +106,8 @@ class PlyParser {
       int faceList = -1, v1 = -1, v2 = -1;
       if (isFace) faceList = faceListProperty(e);
       if (isEdge) edgeProperties(e, v1, v2);
-      if (isVertex) mesh.spheres.reserve(e.count);
+      // No more than the bytes left could hold (+1: the last ASCII line may lack its newline).
+      if (isVertex) mesh.spheres.reserve(std::min<uint64_t>(e.count, maxRows(e)));
       // No properties: nothing to read, however many rows are claimed.
       if (e.properties.empty()) continue;
       for (uint64_t r = 0; r < e.count; ++r) {
@@ -242,16 +244,32 @@ class PlyParser {
                   ": edge element needs \"vertex1\" and \"vertex2\" properties");
   }
 
-  // Refuses a row count that the bytes left cannot hold, before anything is reserved for it.
-  void checkCountFits(const Element& e) const {
-    if (e.properties.empty()) return;
+  // The fewest bytes a row of @p e can take.
+  uint64_t minRowBytes(const Element& e) const {
     uint64_t minRow = 0;
     for (const Property& p : e.properties)
       // ASCII: a token of at least one character and a separator per value.
       minRow += encoding_ == Encoding::Ascii ? 2 : sizeOf(p.isList ? p.countType : p.type);
-    const uint64_t left = bytes_.size() - (encoding_ == Encoding::Ascii ? lines_.offset() : pos_);
-    // +1: the last ASCII line may lack its newline.
-    if (e.count > (left + 1) / minRow)
+    return minRow;
+  }
+
+  uint64_t bytesLeft() const {
+    return bytes_.size() - (encoding_ == Encoding::Ascii ? lines_.offset() : pos_);
+  }
+
+  uint64_t maxRows(const Element& e) const {
+    const uint64_t minRow = minRowBytes(e);
+    return minRow ? (bytesLeft() + 1) / minRow : 0;
+  }
+
+  // Refuses a row count that the bytes left cannot hold, before anything is reserved for it.
+  void checkCountFits(const Element& e) const {
+    if (e.properties.empty()) return;
+    const uint64_t minRow = minRowBytes(e);
+    const uint64_t left = bytesLeft();
+    // A body cut short by a few rows is better told by the row that is missing (byte offset or
+    // line); a count beyond twice what is left is a lie about the file, told here.
+    if (e.count > (2 * left + 64) / minRow)
       throw Error(where() + "element " + e.name + " claims " + std::to_string(e.count) +
                   " rows of at least " + std::to_string(minRow) + " bytes, but only " +
                   std::to_string(left) + " bytes remain");

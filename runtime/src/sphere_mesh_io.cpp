@@ -6,6 +6,7 @@
 
 #include "spheremesh/sphere_mesh_io.h"
 
+#include <algorithm>
 #include <string>
 
 #include "io_common.h"
@@ -35,7 +36,8 @@ class TextParser {
     if (lines_.lineNumber() == 1 && head.substr(0, 3) == "\xEF\xBB\xBF") head.remove_prefix(3);
     if (head != kTextHeader) {
       if (head.substr(0, 11) == "Sphere Mesh")
-        fail("unsupported version " + io::quote(io::trim(head.substr(11))) + ", expected 2.0");
+        fail("unsupported version " + io::quote(io::trim(head.substr(11))) +
+             ", expected \"Sphere Mesh 2.0\"");
       fail("expected header \"Sphere Mesh 2.0\", got " + io::quote(head));
     }
 
@@ -69,16 +71,19 @@ class TextParser {
 
     const uint64_t ns = counts[0], nt = counts[1], ne = counts[2];
     const uint64_t needed = ns * kMinSphereLine + nt * kMinTriangleLine + ne * kMinSegmentLine;
-    if (needed > lines_.remaining() + 1)
+    // A file cut short by a few lines is better told by the line that is missing; a count
+    // beyond twice what is left is a lie about the file, told here, before any allocation.
+    if (needed > 2 * lines_.remaining() + 64)
       throw Error(name_ + ":" + std::to_string(countsLine) + ": counts " + std::to_string(ns) +
                   " spheres, " + std::to_string(nt) + " triangles, " + std::to_string(ne) +
                   " segments need at least " + std::to_string(needed) + " bytes, but only " +
                   std::to_string(lines_.remaining()) + " remain");
 
     SphereMesh mesh;
-    mesh.spheres.reserve(ns);
-    mesh.triangles.reserve(nt);
-    mesh.segments.reserve(ne);
+    const uint64_t room = lines_.remaining() + 1;  // reserve no more than the bytes could hold
+    mesh.spheres.reserve(std::min(ns, room / kMinSphereLine));
+    mesh.triangles.reserve(std::min(nt, room / kMinTriangleLine));
+    mesh.segments.reserve(std::min(ne, room / kMinSegmentLine));
     for (uint64_t i = 0; i < ns; ++i) mesh.spheres.push_back(readSphere(i, ns));
     for (uint64_t i = 0; i < nt; ++i) {
       uint32_t v[3];
