@@ -1,0 +1,11 @@
+# The editor side: the viewer library shared with the demos (editor/viewer/) and the
+# `spheremesh-view` program. Added by the root CMakeLists only when OpenGL, GLFW and ImGui
+# were found, so nothing here has to check for them again.
+add_subdirectory(viewer)
+
+# `spheremesh view ...` runs this program from the folder of the `spheremesh` binary, so the
+# CLI itself never links GL; hence the shared output folder.
+add_executable(spheremesh-view view_main.cpp)
+target_link_libraries(spheremesh-view PRIVATE SphereMesh::viewer)
+set_target_properties(spheremesh-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/builder)
+install(TARGETS spheremesh-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
