@@ -175,6 +175,9 @@ TriangleMesh randomSoup(uint64_t seed, int triangles) {
     m.positions.push_back(centre + randomPoint(rng, 0.4f));
     if (i % 7 == 3)  // Collinear.
       m.positions.push_back(glm::mix(m.positions[base], m.positions[base + 1], 0.3f));
+    else if (i % 13 == 7)  // Needle.
+      m.positions.push_back(glm::mix(m.positions[base], m.positions[base + 1], 0.6f) +
+                            glm::vec3(1e-4f, -1e-4f, 0.0f));
     else if (i % 11 == 5)  // Coincident corners.
       m.positions.push_back(m.positions[base]);
     else
@@ -200,12 +203,14 @@ TEST(TriangleMeshDistance, MatchesBruteForceOverAllTriangles) {
                                                        mesh.positions[t.z]));
     const TriangleHit hit = tmd.nearest(p);
     ASSERT_LT(hit.triangle, mesh.triangles.size());
-    EXPECT_EQ(hit.distance, std::sqrt(best2)) << k;
+    // Well-shaped triangles are evaluated in float inside the BVH: equal up to rounding.
+    const float tol = 2e-6f * (1.0f + glm::length(p));
+    EXPECT_NEAR(hit.distance, std::sqrt(best2), tol) << k;
     // The reported triangle and point realise the distance.
     const glm::uvec3& t = mesh.triangles[hit.triangle];
-    EXPECT_EQ(pointTriangleDistanceSquared(p, mesh.positions[t.x], mesh.positions[t.y],
-                                           mesh.positions[t.z]),
-              best2);
+    EXPECT_NEAR(std::sqrt(pointTriangleDistanceSquared(p, mesh.positions[t.x], mesh.positions[t.y],
+                                                       mesh.positions[t.z])),
+                std::sqrt(best2), tol);
     EXPECT_NEAR(glm::length(hit.point - p), hit.distance, 1e-5f * (1 + hit.distance));
   }
 }

@@ -287,6 +287,7 @@ BoundarySamples sampleBoundary(const Shape& shape, const BoundarySampleSettings&
   const size_t maxCandidates = std::max<size_t>(
       settings.count, settings.count * std::max<size_t>(1, settings.maxCandidatesPerPoint));
   result.points.reserve(settings.count);
+  const std::vector<Primitive>& prims = shape.primitives();
   Rng rng(settings.seed);
   while (result.points.size() < settings.count && result.candidates < maxCandidates) {
     const Part& part = parts[pick(cumulative, rng.uniform() * total)];
@@ -295,9 +296,11 @@ BoundarySamples sampleBoundary(const Shape& shape, const BoundarySampleSettings&
     ++result.candidates;
     const glm::vec3 p(x);
     // The point is on its own part, hence in the closed solid; it is on the union's boundary
-    // unless some primitive holds it strictly inside. The minimum signed distance over
-    // primitives says exactly that in one BVH query.
-    if (shape.signedDistance(p) < -tolerance) continue;
+    // unless some primitive holds it strictly inside. Only primitives whose box holds the point
+    // can, and the first one that does ends the search.
+    const bool inside = !shape.bvh().queryPoint(
+        p, [&](uint32_t i) { return !(signedDistance(prims[i], p) < -tolerance); });
+    if (inside) continue;
     result.points.push_back({p, glm::vec3(glm::normalize(n)), part.primitive});
   }
   result.complete = result.points.size() == settings.count;

@@ -63,6 +63,39 @@ dvec3 closestOnTriangleD(const dvec3& p, const dvec3& a, const dvec3& b, const d
   return p - (glm::dot(n, ap) / n2) * n;
 }
 
+// Ericson's region method in float, for well-shaped triangles (the mesh BVH's hot path): the
+// same branches as closestOnTriangleD, returning the squared distance only.
+float fastDistanceSquared(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b,
+                          const glm::vec3& c) {
+  const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
+  const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+  if (d1 <= 0.0f && d2 <= 0.0f) return glm::dot(ap, ap);
+  const glm::vec3 bp = p - b;
+  const float d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+  if (d3 >= 0.0f && d4 <= d3) return glm::dot(bp, bp);
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0f && d1 >= 0.0f && d3 <= 0.0f) {
+    const glm::vec3 q = ap - (d1 / (d1 - d3)) * ab;
+    return glm::dot(q, q);
+  }
+  const glm::vec3 cp = p - c;
+  const float d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+  if (d6 >= 0.0f && d5 <= d6) return glm::dot(cp, cp);
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0f && d2 >= 0.0f && d6 <= 0.0f) {
+    const glm::vec3 q = ap - (d2 / (d2 - d6)) * ac;
+    return glm::dot(q, q);
+  }
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0.0f && (d4 - d3) >= 0.0f && (d5 - d6) >= 0.0f) {
+    const glm::vec3 q = bp - ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+    return glm::dot(q, q);
+  }
+  const glm::vec3 n = glm::cross(ab, ac);
+  const float h = glm::dot(n, ap);
+  return h * h / glm::dot(n, n);
+}
+
 }  // namespace
 
 glm::vec3 closestPointOnSegment(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b) {
@@ -84,31 +117,43 @@ float pointTriangleDistanceSquared(const glm::vec3& p, const glm::vec3& a, const
 TriangleMeshDistance::TriangleMeshDistance(const TriangleMesh& mesh) {
   const size_t n = mesh.triangles.size();
   corners_.resize(3 * n);
-  std::vector<Aabb> boxes(n);
+  boxes_.resize(n);
+  thin_.resize(n);
   for (size_t i = 0; i < n; ++i) {
     const glm::uvec3& t = mesh.triangles[i];
     for (int k = 0; k < 3; ++k) {
       corners_[3 * i + k] = mesh.positions[t[k]];
-      boxes[i].grow(corners_[3 * i + k]);
+      boxes_[i].grow(corners_[3 * i + k]);
     }
+    // Thin triangles (twice the area below 1e-2 of the longest edge squared: needles, slivers,
+    // degenerate ones) lose too many digits in float; they take the double path.
+    const dvec3 a(corners_[3 * i]), b(corners_[3 * i + 1]), c(corners_[3 * i + 2]);
+    const double twiceArea = glm::length(glm::cross(b - a, c - a));
+    const double longest2 =
+        std::max({glm::dot(b - a, b - a), glm::dot(c - b, c - b), glm::dot(a - c, a - c)});
+    thin_[i] = !(twiceArea > 1e-2 * longest2);
   }
-  // Leaves of a few triangles: the exact test costs about as much as a box test.
+  // Leaves of a few triangles: the exact test costs a few box tests.
   BvhSettings settings;
   settings.maxLeafSize = 4;
-  bvh_ = Bvh::build(boxes, settings);
+  bvh_ = Bvh::build(boxes_, settings);
 }
 
 TriangleHit TriangleMeshDistance::nearest(const glm::vec3& p) const {
   TriangleHit hit;
   uint32_t best = UINT32_MAX;
   // The box's signed distance never exceeds the distance to a triangle inside it, which is the
-  // pruning bound Bvh::nearest() requires.
+  // pruning bound Bvh::nearest() requires; the triangle's own box skips most losing tests.
   const float d = bvh_.nearest(
       p,
-      [&](uint32_t t, float) {
+      [&](uint32_t t, float bound) {
+        if (distanceSquared(boxes_[t], p) >= bound * bound) return bound;
         const size_t s = 3 * size_t(t);
-        return std::sqrt(
-            pointTriangleDistanceSquared(p, corners_[s], corners_[s + 1], corners_[s + 2]));
+        const float d2 =
+            thin_[t]
+                ? pointTriangleDistanceSquared(p, corners_[s], corners_[s + 1], corners_[s + 2])
+                : fastDistanceSquared(p, corners_[s], corners_[s + 1], corners_[s + 2]);
+        return std::sqrt(d2);
       },
       std::numeric_limits<float>::infinity(), &best);
   if (best == UINT32_MAX) return hit;  // No faces, or a non-finite query point.

@@ -39,7 +39,9 @@ struct TriangleHit {
 };
 
 /// Unsigned distance from points to a triangle mesh through a BVH over its triangles' boxes
-/// (bvh.h), with the exact point-triangle test at the leaves. Copies what it needs from the mesh
+/// (bvh.h), with the exact point-triangle test at the leaves (in float for well-shaped
+/// triangles, in double for thin ones, so distances agree with pointTriangleDistanceSquared()
+/// to float rounding, not bit for bit). Copies what it needs from the mesh
 /// at construction; the mesh may go away afterwards. Queries are const and thread-safe.
 class TriangleMeshDistance {
  public:
@@ -62,6 +64,8 @@ class TriangleMeshDistance {
  private:
   Bvh bvh_;
   std::vector<glm::vec3> corners_;  // Three per triangle, in mesh order.
+  std::vector<Aabb> boxes_;         // Per triangle.
+  std::vector<uint8_t> thin_;       // Per triangle: evaluate in double (see the source).
 };
 
 }  // namespace spheremesh
