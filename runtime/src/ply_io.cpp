@@ -140,7 +140,7 @@ class PlyParser {
     io::LineReader header(bytes_);
     std::string_view line;
     header.next(line);
-    if (line != "ply")
+    if (io::trim(line) != "ply")
       throw Error(name_ + ":1: expected \"ply\", got " + io::quote(line) + " (not a PLY file)");
     bool haveFormat = false, ended = false;
     std::string_view t[6];
