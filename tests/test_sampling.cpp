@@ -180,6 +180,26 @@ TEST(SampleBoundary, DeterministicForASeed) {
   EXPECT_EQ(sampleBoundary(shape, 3000, 17).size(), 3000u);
 }
 
+TEST(SampleBoundary, SamePointsForEveryThreadCount) {
+  const Shape shape(mixedModel());
+  BoundarySampleSettings s;
+  s.count = 30000;
+  s.seed = 12;
+  const BoundarySamples one = sampleBoundary(shape, s);
+  for (unsigned threads : {2u, 3u, 0u}) {
+    s.threads = threads;
+    const BoundarySamples many = sampleBoundary(shape, s);
+    ASSERT_EQ(one.points.size(), many.points.size());
+    EXPECT_EQ(one.candidates, many.candidates);
+    EXPECT_EQ(one.boundaryArea, many.boundaryArea);
+    for (size_t i = 0; i < one.points.size(); ++i) {
+      ASSERT_EQ(one.points[i].position, many.points[i].position) << i;
+      ASSERT_EQ(one.points[i].normal, many.points[i].normal) << i;
+      ASSERT_EQ(one.points[i].element, many.points[i].element) << i;
+    }
+  }
+}
+
 TEST(SampleBoundary, TwoDisjointSpheresOneToFourByArea) {
   SphereMesh m;
   m.spheres = {{{0, 0, 0}, 1.0f}, {{10, 0, 0}, 2.0f}};

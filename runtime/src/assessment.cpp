@@ -124,6 +124,7 @@ AssessmentResult assess(const TriangleMesh& mesh, const Shape& shape,
   BoundarySampleSettings bs;
   bs.count = settings.boundarySamples;
   bs.seed = settings.seed * 2 + 1;
+  bs.threads = settings.threads;
   BoundarySamples boundary = sampleBoundary(shape, bs);
   result.boundaryArea = boundary.boundaryArea;
   result.boundaryComplete = boundary.complete;

@@ -10,6 +10,7 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <thread>
 #include <tuple>
 
 #include <glm/geometric.hpp>
@@ -30,6 +31,29 @@ uint64_t rotl(uint64_t x, int k) {
 }
 
 using dvec3 = glm::dvec3;
+
+// Runs body(i) for i in [0, n) on @p threads threads (0: the hardware count) in fixed
+// contiguous chunks; each index writes only its own slot, so results do not depend on the
+// thread count. (assessment.cpp has the same helper; a shared private header would be its
+// home once the runtime has one.)
+template <class Body>
+void parallelFor(size_t n, unsigned threads, Body&& body) {
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  const size_t workers = std::min<size_t>(threads, std::max<size_t>(1, n / 1024));
+  if (workers <= 1) {
+    for (size_t i = 0; i < n; ++i) body(i);
+    return;
+  }
+  std::vector<std::thread> pool;
+  pool.reserve(workers - 1);
+  const size_t chunk = (n + workers - 1) / workers;
+  for (size_t w = 1; w < workers; ++w)
+    pool.emplace_back([&, w] {
+      for (size_t i = w * chunk, end = std::min(n, (w + 1) * chunk); i < end; ++i) body(i);
+    });
+  for (size_t i = 0, end = std::min(n, chunk); i < end; ++i) body(i);
+  for (std::thread& t : pool) t.join();
+}
 
 // Index of the entry of a cumulative table (strictly increasing where the weight is > 0) that
 // u in [0, total) falls into; zero-weight entries are never returned.
@@ -289,19 +313,34 @@ BoundarySamples sampleBoundary(const Shape& shape, const BoundarySampleSettings&
   result.points.reserve(settings.count);
   const std::vector<Primitive>& prims = shape.primitives();
   Rng rng(settings.seed);
+  // Candidates are drawn serially in fixed-size batches (one stream, whatever the thread
+  // count), tested in parallel, then kept in draw order up to the count: the result is the
+  // serial one for every thread count.
+  constexpr size_t kBatch = 8192;
+  std::vector<SurfacePoint> batch;
+  std::vector<char> keep;
   while (result.points.size() < settings.count && result.candidates < maxCandidates) {
-    const Part& part = parts[pick(cumulative, rng.uniform() * total)];
-    dvec3 x(0.0), n(0.0, 0.0, 1.0);
-    samplePart(part, rng, x, n);
-    ++result.candidates;
-    const glm::vec3 p(x);
+    const size_t size = std::min(kBatch, maxCandidates - result.candidates);
+    batch.resize(size);
+    keep.assign(size, 0);
+    for (SurfacePoint& c : batch) {
+      const Part& part = parts[pick(cumulative, rng.uniform() * total)];
+      dvec3 x(0.0), n(0.0, 0.0, 1.0);
+      samplePart(part, rng, x, n);
+      c = {glm::vec3(x), glm::vec3(glm::normalize(n)), part.primitive};
+    }
     // The point is on its own part, hence in the closed solid; it is on the union's boundary
     // unless some primitive holds it strictly inside. Only primitives whose box holds the point
     // can, and the first one that does ends the search.
-    const bool inside = !shape.bvh().queryPoint(
-        p, [&](uint32_t i) { return !(signedDistance(prims[i], p) < -tolerance); });
-    if (inside) continue;
-    result.points.push_back({p, glm::vec3(glm::normalize(n)), part.primitive});
+    parallelFor(size, settings.threads, [&](size_t i) {
+      const glm::vec3 p = batch[i].position;
+      keep[i] = shape.bvh().queryPoint(
+          p, [&](uint32_t k) { return !(signedDistance(prims[k], p) < -tolerance); });
+    });
+    for (size_t i = 0; i < size && result.points.size() < settings.count; ++i) {
+      ++result.candidates;
+      if (keep[i]) result.points.push_back(batch[i]);
+    }
   }
   result.complete = result.points.size() == settings.count;
   result.boundaryArea = total * double(result.points.size()) / double(result.candidates);

@@ -66,6 +66,9 @@ struct BoundarySampleSettings {
   /// A candidate counts as strictly inside a primitive when its signed distance is below
   /// -tolerance x (diagonal of the shape's bounds); absorbs the rounding of the samples.
   float relativeTolerance = 1e-5f;
+  /// Threads for the containment tests (1: the calling thread; 0: the hardware count). The
+  /// points are the same for every value.
+  unsigned threads = 1;
 };
 
 /// Result of sampleBoundary().
