@@ -125,8 +125,8 @@ const Camel& camel() {
     Camel c;
     c.mesh = readObj(std::string(SPHEREMESH_SHARED_MESHES) + "/camel-reference-4040.obj");
     c.ok = !c.mesh.triangles.empty();
-    // 26 clusters give about 60 segments on the camel.
-    if (c.ok) c.model = crudeModel(c.mesh, 26);
+    // 28 clusters give about 60 segments on the camel.
+    if (c.ok) c.model = crudeModel(c.mesh, 28);
     return c;
   }();
   return c;
