@@ -91,7 +91,7 @@ class Collapser {
 
   // Drops stale entries once they dominate, so the heap stays linear in the live pairs.
   void compactIfStale() {
-    if (heap_.size() < 4096 || heap_.size() < 3 * sizeAfterCompaction_) return;
+    if (heap_.size() < 4096 || heap_.size() < 2 * sizeAfterCompaction_) return;
     heap_.erase(
         std::remove_if(heap_.begin(), heap_.end(), [&](const Candidate& c) { return !valid(c); }),
         heap_.end());
