@@ -39,7 +39,7 @@ namespace {
 const char* kUsage =
     "usage: spheremesh-view MODEL [--mesh INPUT] [--ortho] [--structure B] [--points CLOUD.ply]\n"
     "                       [--opacity A] [--color-distance] [--yaw DEG] [--pitch DEG]\n"
-    "                       [--zoom F] [--thin R] [--splat R]\n"
+    "                       [--zoom F] [--thin R] [--splat R] [--no-model]\n"
     "                       [--headless --screenshot OUT.png [--width W] [--height H]\n"
     "                        [--supersample N] [--pick X,Y]]\n"
     "  MODEL             sphere-mesh (.sphere-mesh, .ply, .gltf, .glb)\n"
@@ -53,6 +53,7 @@ const char* kUsage =
     "  --zoom F          camera distance factor after fitting (< 1 zooms in)\n"
     "  --thin R          structure radius, model units (default 0.4% of the diagonal)\n"
     "  --splat R         splat radius, model units (default from the point density)\n"
+    "  --no-model        start with the sphere-mesh hidden (e.g. to see --points alone)\n"
     "  --headless        render one frame offscreen (needs --screenshot) and exit\n"
     "  --pick X,Y        with --headless: print the sphere under pixel (X, Y)\n"
     "window: left drag orbit, right/middle or shift+left drag pan, wheel zoom, F fit,\n"
@@ -60,7 +61,7 @@ const char* kUsage =
 
 struct Options {
   std::string model, mesh, points, screenshot;
-  bool ortho = false, headless = false, colorDistance = false;
+  bool ortho = false, headless = false, colorDistance = false, hideModel = false;
   float blend = 0.0f, opacity = 0.35f, yaw = 30.0f, pitch = -20.0f, zoom = 1.0f;
   float thin = 0.0f, splat = 0.0f;
   int width = 1280, height = 800, supersample = 1;
@@ -104,6 +105,8 @@ Options parse(int argc, char** argv) {
       o.ortho = true;
     } else if (a == "--headless") {
       o.headless = true;
+    } else if (a == "--no-model") {
+      o.hideModel = true;
     } else if (a == "--color-distance") {
       o.colorDistance = true;
     } else if (a == "--structure") {
@@ -220,6 +223,7 @@ struct Viewer {
 
 void setup(Viewer& v, const Scene& scene, const Options& o, const vw::Viewport& viewport) {
   v.spheres.setMesh(scene.model);
+  v.showSpheres = !o.hideModel;
   v.spheres.style.blend = o.blend;
   v.spheres.style.thinRadius = o.thin;
   float diagonal = glm::length(scene.bounds.max - scene.bounds.min);

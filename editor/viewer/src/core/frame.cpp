@@ -17,7 +17,7 @@ Frame makeFrame(const Camera& camera, const Viewport& viewport) {
 }
 
 float defaultSplatRadius(float diagonal, size_t count) {
-  return 0.5f * diagonal / std::sqrt(float(count > 0 ? count : 1));
+  return 0.75f * diagonal / std::sqrt(float(count > 0 ? count : 1));
 }
 
 }  // namespace spheremesh::viewer

@@ -30,7 +30,8 @@ size_t segmentSubdivisions(const SphereMesh& m, const Segment& e, const Sampling
                            float tolerance) {
   const Sphere &a = m.spheres[e.a], &b = m.spheres[e.b];
   float r = std::min(smallestShown(a.radius, s), smallestShown(b.radius, s));
-  return subdivisions(glm::length(b.center - a.center), 2.0 * coveringRadius(r, tolerance));
+  return subdivisions(glm::length(b.center - a.center),
+                      2.0 * coveringRadius(r, tolerance, s.maxNormalAngle));
 }
 
 // Triangle: a barycentric grid whose cells have longest side l; every point of a cell is within
@@ -42,7 +43,7 @@ size_t triangleSubdivisions(const SphereMesh& m, const Triangle& t, const Sampli
       {smallestShown(a.radius, s), smallestShown(b.radius, s), smallestShown(c.radius, s)});
   float edge = std::max({glm::length(b.center - a.center), glm::length(c.center - b.center),
                          glm::length(a.center - c.center)});
-  return subdivisions(edge, std::sqrt(3.0) * coveringRadius(r, tolerance));
+  return subdivisions(edge, std::sqrt(3.0) * coveringRadius(r, tolerance, s.maxNormalAngle));
 }
 
 size_t countFor(const SphereMesh& m, const SamplingSettings& s, float tolerance) {
@@ -57,11 +58,13 @@ size_t countFor(const SphereMesh& m, const SamplingSettings& s, float tolerance)
 
 }  // namespace
 
-float coveringRadius(float radius, float tolerance) {
+float coveringRadius(float radius, float tolerance, float maxNormalAngle) {
   // A valley between spheres of radius r whose centres are 2 rho apart is r - sqrt(r^2 - rho^2)
-  // deep; at most tol when rho^2 <= 2 r tol - tol^2.
+  // deep, at most tol when rho^2 <= 2 r tol - tol^2; the normals there lean by asin(rho / r).
   float r = std::max(radius, tolerance);
-  return std::sqrt(std::max(2.0f * r * tolerance - tolerance * tolerance, 0.0f));
+  float valley = std::sqrt(std::max(2.0f * r * tolerance - tolerance * tolerance, 0.0f));
+  float smooth = std::max(r * std::sin(maxNormalAngle), 2.0f * tolerance);
+  return std::min(valley, smooth);
 }
 
 size_t countSamples(const SphereMesh& mesh, const SamplingSettings& settings) {

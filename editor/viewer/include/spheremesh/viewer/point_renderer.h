@@ -42,7 +42,7 @@ class PointRenderer {
 };
 
 /// A splat radius that closes the gaps of @p count points spread over a surface of about the
-/// size of a box with diagonal @p diagonal (heuristic: 0.5 diagonal / sqrt(count)).
+/// size of a box with diagonal @p diagonal (heuristic: 0.75 diagonal / sqrt(count)).
 float defaultSplatRadius(float diagonal, size_t count);
 
 }  // namespace spheremesh::viewer

@@ -35,10 +35,11 @@ struct SamplingColors {
 /// mix(r, thinRadius, blend); the sampling is dense enough for every blend in
 /// [blendLow, blendHigh], so a slider may move within that range without a re-sample.
 struct SamplingSettings {
-  float tolerance = 0.01f;   ///< Deepest valley allowed between neighbours, world units, > 0.
-  float thinRadius = 0.01f;  ///< Structure-mode radius, world units, >= 0.
-  float blendLow = 0.0f;     ///< Lowest blend the sampling must serve, in [0, 1].
-  float blendHigh = 0.0f;    ///< Highest blend the sampling must serve, in [blendLow, 1].
+  float tolerance = 0.01f;       ///< Deepest valley allowed between neighbours, world units, > 0.
+  float thinRadius = 0.01f;      ///< Structure-mode radius, world units, >= 0.
+  float maxNormalAngle = 0.06f;  ///< Largest normal turn across a valley, radians (see below).
+  float blendLow = 0.0f;         ///< Lowest blend the sampling must serve, in [0, 1].
+  float blendHigh = 0.0f;        ///< Highest blend the sampling must serve, in [blendLow, 1].
   /// Most instances to produce: when the tolerance would give more, it is raised (coarser
   /// sampling, gaps may show) until they fit. 0 means no limit.
   size_t maxInstances = 3'000'000;
@@ -46,9 +47,12 @@ struct SamplingSettings {
 };
 
 /// Largest covering radius (distance from any point of an element's centre set to its nearest
-/// sample) for which spheres of radius @p radius leave valleys no deeper than @p tolerance:
-/// sqrt(2 r tol - tol^2), with r raised to tol so that sub-tolerance radii stay finite.
-float coveringRadius(float radius, float tolerance);
+/// sample) for spheres of radius @p radius: the valleys between neighbours stay no deeper than
+/// @p tolerance (rho <= sqrt(2 r tol - tol^2), r raised to tol so tiny radii stay finite), and
+/// the normals across a valley turn by at most @p maxNormalAngle (rho <= r sin(angle)), which
+/// is what hides the ribs in the shading, unless that would space samples closer than
+/// 2 tolerance (a pixel, when the tolerance is half a pixel: finer ribs are not seen).
+float coveringRadius(float radius, float tolerance, float maxNormalAngle);
 
 /// Number of instances sampleSphereMesh() would produce for @p settings, ignoring maxInstances
 /// (cheap: no allocation).
