@@ -9,3 +9,8 @@ add_executable(spheremesh-view view_main.cpp)
 target_link_libraries(spheremesh-view PRIVATE SphereMesh::viewer)
 set_target_properties(spheremesh-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/builder)
 install(TARGETS spheremesh-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Offscreen pixel and depth checks of the renderers (run under xvfb-run; exit 77 = skip when
+# there is no display). tests/viewer/screenshot_test.sh runs it with the program smoke tests.
+add_executable(spheremesh-viewer-glcheck viewer_gl_check.cpp)
+target_link_libraries(spheremesh-viewer-glcheck PRIVATE SphereMesh::viewer)
