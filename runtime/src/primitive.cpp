@@ -26,6 +26,11 @@
 namespace spheremesh {
 namespace {
 
+using detail::coneDistance;
+using detail::nearestEdge;
+using detail::project;
+using detail::Projection;
+
 using dvec3 = glm::dvec3;
 
 constexpr glm::vec3 kFallbackNormal{0.0f, 0.0f, 1.0f};
@@ -144,28 +149,6 @@ Primitive coneFrom(const Sphere& a, const Sphere& b, PrimitiveKind element) {
   return prim;
 }
 
-float coneDistance(const RoundConeData& k, glm::vec3 p) {
-  glm::vec3 q = p - k.c0;
-  float x = glm::dot(q, k.axis);
-  glm::vec3 v = q - x * k.axis;  // radial part, computed directly to avoid |q|^2 - x^2 loss
-  float y2 = glm::dot(v, v);
-  float t = std::clamp((x + std::sqrt(y2) * k.slope) * k.invLength, 0.0f, 1.0f);
-  float a = x - t * k.length;
-  return std::sqrt(a * a + y2) - (k.r0 + t * k.dr);
-}
-
-float wedgePlaneDistance(const Primitive& w, glm::vec3 p, glm::vec3* normal) {
-  glm::vec3 q = p - w.corners[0].center;
-  float h = glm::dot(w.planeNormal, q);
-  const glm::vec3& n = h >= 0.0f ? w.nPlus : w.nMinus;
-  float lambda = std::abs(h) * w.invSinPlane;
-  float w1 = glm::dot(w.dual1, q) - lambda * w.nParA;
-  float w2 = glm::dot(w.dual2, q) - lambda * w.nParB;
-  if (w1 < 0.0f || w2 < 0.0f || w1 + w2 > 1.0f) return NAN;
-  if (normal) *normal = n;
-  return glm::dot(n, q) - w.corners[0].radius;
-}
-
 }  // namespace
 
 Primitive makeSphere(const Sphere& s) {
@@ -224,10 +207,6 @@ Primitive makeWedge(const Sphere& a, const Sphere& b, const Sphere& c) {
   return prim;
 }
 
-float signedDistance(const RoundConeData& cone, glm::vec3 p) {
-  return coneDistance(cone, p);
-}
-
 ClosestPoint closest(const RoundConeData& k, glm::vec3 p) {
   glm::vec3 q = p - k.c0;
   float x = glm::dot(q, k.axis);
@@ -264,23 +243,6 @@ ClosestPoint closest(const RoundConeData& k, glm::vec3 p) {
   return out;
 }
 
-float signedDistance(const Primitive& prim, glm::vec3 p) {
-  switch (prim.kind) {
-    case PrimitiveKind::Sphere:
-      return glm::length(p - prim.corners[0].center) - prim.corners[0].radius;
-    case PrimitiveKind::RoundCone:
-      return coneDistance(prim.cones[0], p);
-    case PrimitiveKind::Wedge:
-      break;
-  }
-  if (prim.hasTangentPlanes) {
-    float d = wedgePlaneDistance(prim, p, nullptr);
-    if (!std::isnan(d)) return d;
-  }
-  return std::min(coneDistance(prim.cones[0], p),
-                  std::min(coneDistance(prim.cones[1], p), coneDistance(prim.cones[2], p)));
-}
-
 ClosestPoint closest(const Primitive& prim, glm::vec3 p) {
   switch (prim.kind) {
     case PrimitiveKind::Sphere: {
@@ -298,17 +260,13 @@ ClosestPoint closest(const Primitive& prim, glm::vec3 p) {
     case PrimitiveKind::Wedge:
       break;
   }
-  if (prim.hasTangentPlanes) {
-    glm::vec3 n;
-    float d = wedgePlaneDistance(prim, p, &n);
-    if (!std::isnan(d)) return {d, p - d * n, n};
-  }
-  ClosestPoint best = closest(prim.cones[0], p);
-  for (int i = 1; i < 3; ++i) {
-    ClosestPoint c = closest(prim.cones[i], p);
-    if (c.distance < best.distance) best = c;
-  }
-  return best;
+  auto eval = [p](const RoundConeData& k) { return closest(k, p); };
+  auto less = [](const ClosestPoint& a, const ClosestPoint& b) { return a.distance < b.distance; };
+  if (!prim.hasTangentPlanes) return nearestEdge(prim, nullptr, eval, less);
+  Projection proj = project(prim, p);
+  if (proj.inside())
+    return {proj.planeDistance, p - proj.planeDistance * *proj.normal, *proj.normal};
+  return nearestEdge(prim, &proj, eval, less);
 }
 
 bool contains(const Primitive& prim, glm::vec3 p) {

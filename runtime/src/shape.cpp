@@ -22,6 +22,16 @@ constexpr int kMarchSteps = 256;
 
 }  // namespace
 
+float Shape::boundedDistance(uint32_t i, glm::vec3 p, float best) const {
+  const Primitive& prim = primitives_[i];
+  // Bounding-sphere lower bound |p - c| - R: when it cannot beat best, skip the exact distance
+  // (compared squared: |p - c| >= best + R).
+  float reach = best + prim.boundingSphere.radius;
+  glm::vec3 w = p - prim.boundingSphere.center;
+  if (reach <= 0.0f || glm::dot(w, w) >= reach * reach) return INFINITY;
+  return spheremesh::signedDistance(prim, p);
+}
+
 Shape::Shape(const SphereMesh& input) {
   validateOrThrow(input);
   if (input.empty()) throw Error("sphere-mesh has no spheres: nothing to compile into a shape");
@@ -59,31 +69,22 @@ Shape::Shape(const SphereMesh& input) {
   // rounded primitive distance.
   const glm::vec3 pad(4e-7f * scale);
   for (Aabb& b : boxes) b = {b.min - pad, b.max + pad};
-  bvh_ = Bvh::build(boxes, {.maxLeafSize = 2});
+  bvh_ = Bvh::build(boxes, {.maxLeafSize = 4});
   tolerance_ = 4e-6f * scale;
 }
 
+float Shape::nearest(glm::vec3 p, uint32_t* winner) const {
+  return bvh_.nearest(
+      p, [&](uint32_t i, float best) { return boundedDistance(i, p, best); }, INFINITY, winner);
+}
+
 float Shape::signedDistance(glm::vec3 p) const {
-  return bvh_.nearest(p, [&](uint32_t i, float best) {
-    const Primitive& prim = primitives_[i];
-    // Bounding-sphere lower bound: cheaper than the exact distance and often enough to skip.
-    float lower = glm::length(p - prim.boundingSphere.center) - prim.boundingSphere.radius;
-    if (lower >= best) return lower;
-    return spheremesh::signedDistance(prim, p);
-  });
+  return nearest(p, nullptr);
 }
 
 ShapeClosest Shape::closest(glm::vec3 p) const {
   uint32_t winner = 0;
-  bvh_.nearest(
-      p,
-      [&](uint32_t i, float best) {
-        const Primitive& prim = primitives_[i];
-        float lower = glm::length(p - prim.boundingSphere.center) - prim.boundingSphere.radius;
-        if (lower >= best) return lower;
-        return spheremesh::signedDistance(prim, p);
-      },
-      INFINITY, &winner);
+  nearest(p, &winner);
   ClosestPoint c = spheremesh::closest(primitives_[winner], p);
   return {c.distance, c.point, c.normal, winner};
 }

@@ -168,17 +168,39 @@ bool callVisit(Visit& visit, uint32_t item) {
 }
 }  // namespace detail
 
+namespace detail {
+// sign(s) s^2 of the signed box distance: monotone in it, so ordering and pruning are unchanged,
+// and it needs no square root.
+inline float signedDistanceSquaredBox(const Aabb& b, glm::vec3 p) {
+  // Scalar on purpose: each line is two subtractions and a max, with no vector temporaries.
+  float qx = std::max(b.min.x - p.x, p.x - b.max.x);
+  float qy = std::max(b.min.y - p.y, p.y - b.max.y);
+  float qz = std::max(b.min.z - p.z, p.z - b.max.z);
+  float inside = std::max(qx, std::max(qy, qz));
+  if (inside <= 0.0f) return -inside * inside;
+  qx = std::max(qx, 0.0f);
+  qy = std::max(qy, 0.0f);
+  qz = std::max(qz, 0.0f);
+  return qx * qx + qy * qy + qz * qz;
+}
+inline float signedSquare(float s) {
+  return s * std::abs(s);
+}
+}  // namespace detail
+
 template <class ItemDistance>
 float Bvh::nearest(glm::vec3 p, ItemDistance&& itemDistance, float limit,
                    uint32_t* bestItem) const {
   float best = limit;
+  float bestSq = detail::signedSquare(limit);
   uint32_t winner = UINT32_MAX;
   if (nodes_.empty()) {
     if (bestItem) *bestItem = winner;
     return best;
   }
   // Ordered depth-first: descend into the nearer child first, keep the farther one on a stack
-  // with its bound so that it is dropped on pop once the best has improved past it.
+  // with its bound so that it is dropped on pop once the best has improved past it. Bounds are
+  // compared as signed squares (see detail::signedDistanceSquaredBox).
   struct Entry {
     uint32_t node;
     float bound;
@@ -186,28 +208,31 @@ float Bvh::nearest(glm::vec3 p, ItemDistance&& itemDistance, float limit,
   Entry stack[kMaxDepth];
   int top = 0;
   uint32_t node = 0;
-  float bound = signedDistance(nodes_[0].box, p);
+  float bound = detail::signedDistanceSquaredBox(nodes_[0].box, p);
   for (;;) {
-    if (bound < best) {
+    if (bound < bestSq) {
       const Node& n = nodes_[node];
       if (n.leaf()) {
         for (uint32_t k = n.offset, end = n.offset + n.count; k < end; ++k) {
+          if (n.count > 1 && !(detail::signedDistanceSquaredBox(itemBoxes_[k], p) < bestSq))
+            continue;
           uint32_t item = items_[k];
           float d = itemDistance(item, best);
           if (d < best) {
             best = d;
+            bestSq = detail::signedSquare(d);
             winner = item;
           }
         }
       } else {
         uint32_t left = node + 1, right = n.offset;
-        float bl = signedDistance(nodes_[left].box, p);
-        float br = signedDistance(nodes_[right].box, p);
+        float bl = detail::signedDistanceSquaredBox(nodes_[left].box, p);
+        float br = detail::signedDistanceSquaredBox(nodes_[right].box, p);
         if (br < bl) {
           std::swap(left, right);
           std::swap(bl, br);
         }
-        if (br < best) stack[top++] = {right, br};
+        if (br < bestSq) stack[top++] = {right, br};
         node = left;
         bound = bl;
         continue;

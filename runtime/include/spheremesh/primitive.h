@@ -6,11 +6,14 @@
 /// geometry" (round cone after Quilez's round-cone distance; wedge after Thiery et al. 2013 and
 /// libigl's SphereMeshWedge).
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <span>
 
+#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
 #include "spheremesh/bvh.h"
@@ -93,7 +96,7 @@ Primitive makeRoundCone(const Sphere& a, const Sphere& b);
 Primitive makeWedge(const Sphere& a, const Sphere& b, const Sphere& c);
 
 /// Exact signed distance from @p p to the primitive's solid (negative inside).
-float signedDistance(const Primitive& prim, glm::vec3 p);
+inline float signedDistance(const Primitive& prim, glm::vec3 p);
 /// Signed distance, closest boundary point and outward normal for @p p.
 ClosestPoint closest(const Primitive& prim, glm::vec3 p);
 /// True when @p p is strictly inside (signed distance < 0).
@@ -109,8 +112,85 @@ std::optional<TangentTriangles> tangentTriangles(const Primitive& prim);
 glm::vec3 support(const Primitive& prim, glm::vec3 dir);
 
 /// Signed distance to a round cone given by its constants (also the edge cones of a wedge).
-float signedDistance(const RoundConeData& cone, glm::vec3 p);
+inline float signedDistance(const RoundConeData& cone, glm::vec3 p);
 /// closest() for a round cone given by its constants.
 ClosestPoint closest(const RoundConeData& cone, glm::vec3 p);
+
+// ---- inline hot paths (distance queries are inlined into BVH traversals) ----------------------
+
+namespace detail {
+
+inline float coneDistance(const RoundConeData& k, glm::vec3 p) {
+  glm::vec3 q = p - k.c0;
+  float x = glm::dot(q, k.axis);
+  glm::vec3 v = q - x * k.axis;  // radial part, computed directly to avoid |q|^2 - x^2 loss
+  float y2 = glm::dot(v, v);
+  float t = std::clamp((x + std::sqrt(y2) * k.slope) * k.invLength, 0.0f, 1.0f);
+  float a = x - t * k.length;
+  return std::sqrt(a * a + y2) - (k.r0 + t * k.dr);
+}
+
+// The oblique projection of p onto the centre plane along n (n+ above it, n- below), as
+// barycentric weights (w0, w1, w2), and the tangent-plane distance n . (p - c0) - r0 that holds
+// when all three are >= 0.
+struct Projection {
+  float w0, w1, w2;
+  float planeDistance;
+  const glm::vec3* normal;
+  bool inside() const { return w0 >= 0.0f && w1 >= 0.0f && w2 >= 0.0f; }
+};
+
+inline Projection project(const Primitive& w, glm::vec3 p) {
+  glm::vec3 q = p - w.corners[0].center;
+  float h = glm::dot(w.planeNormal, q);
+  const glm::vec3& n = h >= 0.0f ? w.nPlus : w.nMinus;
+  float lambda = std::abs(h) * w.invSinPlane;
+  float w1 = glm::dot(w.dual1, q) - lambda * w.nParA;
+  float w2 = glm::dot(w.dual2, q) - lambda * w.nParB;
+  return {1.0f - w1 - w2, w1, w2, glm::dot(n, q) - w.corners[0].radius, &n};
+}
+
+// With tangent planes, f extended to the whole plane of weights is convex with its minimiser at
+// the projection; when that falls outside the triangle, the minimum over the triangle lies on an
+// edge whose line separates it from the triangle (convexity: otherwise moving toward it from the
+// minimum would enter the triangle and decrease f). So only the edges opposite negative weights
+// need testing: w2 < 0 -> edge 01, w0 < 0 -> edge 12, w1 < 0 -> edge 20.
+template <class Eval, class Less>
+auto nearestEdge(const Primitive& w, const Projection* proj, Eval&& eval, Less&& less) {
+  bool use[3] = {true, true, true};
+  if (proj) use[0] = proj->w2 < 0.0f, use[1] = proj->w0 < 0.0f, use[2] = proj->w1 < 0.0f;
+  int first = use[0] ? 0 : (use[1] ? 1 : 2);
+  auto best = eval(w.cones[first]);
+  for (int i = first + 1; i < 3; ++i)
+    if (use[i]) {
+      auto d = eval(w.cones[i]);
+      if (less(d, best)) best = d;
+    }
+  return best;
+}
+
+}  // namespace detail
+
+inline float signedDistance(const RoundConeData& cone, glm::vec3 p) {
+  return detail::coneDistance(cone, p);
+}
+
+inline float signedDistance(const Primitive& prim, glm::vec3 p) {
+  using namespace detail;
+  switch (prim.kind) {
+    case PrimitiveKind::Sphere:
+      return glm::length(p - prim.corners[0].center) - prim.corners[0].radius;
+    case PrimitiveKind::RoundCone:
+      return coneDistance(prim.cones[0], p);
+    case PrimitiveKind::Wedge:
+      break;
+  }
+  auto eval = [p](const RoundConeData& k) { return coneDistance(k, p); };
+  auto less = [](float a, float b) { return a < b; };
+  if (!prim.hasTangentPlanes) return nearestEdge(prim, nullptr, eval, less);
+  Projection proj = project(prim, p);
+  if (proj.inside()) return proj.planeDistance;
+  return nearestEdge(prim, &proj, eval, less);
+}
 
 }  // namespace spheremesh

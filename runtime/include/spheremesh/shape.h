@@ -70,6 +70,12 @@ class Shape {
   float boundaryTolerance() const { return tolerance_; }
 
  private:
+  // Minimum signed distance over primitives and (when given) the primitive that has it.
+  float nearest(glm::vec3 p, uint32_t* winner) const;
+  // Signed distance of primitive i, or infinity when its bounding sphere shows it cannot beat
+  // best.
+  float boundedDistance(uint32_t i, glm::vec3 p, float best) const;
+
   SphereMesh mesh_;
   std::vector<Primitive> primitives_;
   std::vector<PrimitiveSource> sources_;
