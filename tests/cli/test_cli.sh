@@ -75,7 +75,8 @@ printf 'Sphere Mesh 2.0\nDuration: 1 seconds\n2 0 1\n====\n0 0 0 1\n1 0 0 1\n0 5
 expect_fail "info-index-out-of-range" "out of range" "$tool" info range.sphere-mesh
 : >empty.sphere-mesh
 expect_fail "info-empty-file" "empty.sphere-mesh" "$tool" info empty.sphere-mesh
-expect_fail "info-unknown-extension" "extension|format" "$tool" info ref.txt
+echo "hello" >garbage.xyz
+expect_fail "info-not-a-sphere-mesh" "not a sphere-mesh" "$tool" info garbage.xyz
 if [ "$(id -u)" -ne 0 ]; then
   cp ref.sphere-mesh unreadable.sphere-mesh && chmod 000 unreadable.sphere-mesh
   expect_fail "info-unreadable" "cannot read|denied" "$tool" info unreadable.sphere-mesh
