@@ -30,7 +30,8 @@ const char* kHelp =
     "  --ascii             write PLY as ASCII\n"
     "  --json              print the report as one JSON object\n"
     "\n"
-    "Without --spheres or --max-error the collapse runs until no candidate pair is left.\n";
+    "Without --spheres or --max-error the build stops at 64 spheres (about the seed paper's\n"
+    "automatic resolution); --spheres 1 collapses until no candidate pair is left.\n";
 
 int run(const std::vector<std::string>& argv) {
   std::vector<std::string> args = argv;
@@ -57,6 +58,7 @@ int run(const std::vector<std::string>& argv) {
     if (*x < 0) throw UsageError("--max-error must be >= 0");
     settings.maxError = *x;
   }
+  if (settings.targetSpheres == 0 && settings.maxError < 0) settings.targetSpheres = 64;
   if (auto f = parsed.count("--predecimate")) settings.predecimateFaces = static_cast<size_t>(*f);
   if (parsed.has("--no-radius-bound")) settings.radiusBound = false;
   size_t samples = 100000;
