@@ -117,13 +117,13 @@ float pointTriangleDistanceSquared(const glm::vec3& p, const glm::vec3& a, const
 TriangleMeshDistance::TriangleMeshDistance(const TriangleMesh& mesh) {
   const size_t n = mesh.triangles.size();
   corners_.resize(3 * n);
-  boxes_.resize(n);
+  std::vector<Aabb> boxes(n);
   thin_.resize(n);
   for (size_t i = 0; i < n; ++i) {
     const glm::uvec3& t = mesh.triangles[i];
     for (int k = 0; k < 3; ++k) {
       corners_[3 * i + k] = mesh.positions[t[k]];
-      boxes_[i].grow(corners_[3 * i + k]);
+      boxes[i].grow(corners_[3 * i + k]);
     }
     // Thin triangles (twice the area below 1e-2 of the longest edge squared: needles, slivers,
     // degenerate ones) lose too many digits in float; they take the double path.
@@ -136,18 +136,17 @@ TriangleMeshDistance::TriangleMeshDistance(const TriangleMesh& mesh) {
   // Leaves of a few triangles: the exact test costs a few box tests.
   BvhSettings settings;
   settings.maxLeafSize = 4;
-  bvh_ = Bvh::build(boxes_, settings);
+  bvh_ = Bvh::build(boxes, settings);
 }
 
 TriangleHit TriangleMeshDistance::nearest(const glm::vec3& p) const {
   TriangleHit hit;
   uint32_t best = UINT32_MAX;
   // The box's signed distance never exceeds the distance to a triangle inside it, which is the
-  // pruning bound Bvh::nearest() requires; the triangle's own box skips most losing tests.
+  // pruning bound Bvh::nearest() requires (it also skips items by their own boxes).
   const float d = bvh_.nearest(
       p,
-      [&](uint32_t t, float bound) {
-        if (distanceSquared(boxes_[t], p) >= bound * bound) return bound;
+      [&](uint32_t t, float) {
         const size_t s = 3 * size_t(t);
         const float d2 =
             thin_[t]

@@ -64,7 +64,6 @@ class TriangleMeshDistance {
  private:
   Bvh bvh_;
   std::vector<glm::vec3> corners_;  // Three per triangle, in mesh order.
-  std::vector<Aabb> boxes_;         // Per triangle.
   std::vector<uint8_t> thin_;       // Per triangle: evaluate in double (see the source).
 };
 
