@@ -38,3 +38,14 @@ if(TARGET spheremesh)
                    ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cli-test)
   set_tests_properties(cli PROPERTIES TIMEOUT 600)
 endif()
+
+# The viewer under a display: pixel/depth checks of the impostors and screenshots in every mode
+# (tests/viewer/screenshot_test.sh runs itself under xvfb-run when no display is set; it exits
+# 77, a skip, where no GL context can be had).
+if(TARGET spheremesh-view)
+  add_test(NAME viewer_screenshots
+           COMMAND xvfb-run -a -s "-screen 0 1280x800x24" bash
+                   ${CMAKE_CURRENT_SOURCE_DIR}/viewer/screenshot_test.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/viewer-test)
+  set_tests_properties(viewer_screenshots PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+endif()
