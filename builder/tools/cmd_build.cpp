@@ -7,6 +7,7 @@
 #include "spheremesh/assessment.h"
 #include "spheremesh/builder.h"
 #include "spheremesh/mesh_input.h"
+#include "spheremesh/optimize.h"
 #include "spheremesh/sphere_mesh_io.h"
 
 namespace spheremesh::cli {
@@ -25,6 +26,12 @@ const char* kHelp =
     "  --max-error X       stop before a collapse costing more than X (relative quadric error)\n"
     "  --predecimate F     first decimate the input to about F faces (OpenMesh quadric)\n"
     "  --no-radius-bound   do not cap radii by the per-vertex bound\n"
+    "  --optimize          after SQEM, optimise connectivity, centres and radii on the measured\n"
+    "                      two-sided distance (collapse from 2x the target with measured cost,\n"
+    "                      element moves, continuous fit); never worse than SQEM alone\n"
+    "  --max-hausdorff P   the fewest spheres whose two-sided Hausdorff distance stays under\n"
+    "                      P percent of the bounding-box diagonal (implies --optimize)\n"
+    "  --seed S            seed of the optimiser's samples (default 1)\n"
     "  --assess            measure the result against INPUT (two-sided Hausdorff)\n"
     "  --samples N         samples each way for --assess (default 100000)\n"
     "  --ascii             write PLY as ASCII\n"
@@ -37,8 +44,9 @@ int run(const std::vector<std::string>& argv) {
   std::vector<std::string> args = argv;
   for (auto& a : args)
     if (a == "-o") a = "--output";
-  Args parsed(args, {"--assess", "--no-radius-bound", "--ascii", "--json"},
-              {"--output", "--spheres", "--eps", "--max-error", "--predecimate", "--samples"});
+  Args parsed(args, {"--assess", "--no-radius-bound", "--ascii", "--json", "--optimize"},
+              {"--output", "--spheres", "--eps", "--max-error", "--predecimate", "--samples",
+               "--max-hausdorff", "--seed"});
   parsed.expectPositionals(1, 1, "spheremesh build INPUT -o OUTPUT [options]");
   auto output = parsed.value("--output");
   if (!output) throw UsageError("missing -o OUTPUT");
@@ -67,17 +75,32 @@ int run(const std::vector<std::string>& argv) {
     samples = static_cast<size_t>(*s);
   }
   const bool json = parsed.has("--json");
+  OptimizeSettings optimizeSettings;
+  bool optimize = parsed.has("--optimize");
+  if (auto h = parsed.number("--max-hausdorff")) {
+    if (!(*h > 0)) throw UsageError("--max-hausdorff must be > 0");
+    optimizeSettings.maxHausdorffPercent = *h;
+    optimize = true;
+  }
+  if (auto s = parsed.count("--seed")) optimizeSettings.seed = static_cast<uint64_t>(*s);
 
   InputOptions inputOptions;
   inputOptions.prepare = false;  // the builder prepares (and reports it) itself
   TriangleMesh mesh = readTriangleMesh(input, inputOptions);
 
   BuildResult result;
+  OptimizeResult optimized;
   {
     ProgressBar bar("building");
     BuildCallbacks callbacks;
     callbacks.progress = [&](float f) { bar.update(f); };
-    result = buildSphereMesh(mesh, settings, callbacks);
+    if (optimize) {
+      optimized = buildOptimized(mesh, settings, optimizeSettings);
+      result = optimized.build;
+      bar.update(1.0f);
+    } else {
+      result = buildSphereMesh(mesh, settings, callbacks);
+    }
   }
   WriteOptions writeOptions;
   writeOptions.binaryPly = !parsed.has("--ascii");
@@ -101,6 +124,16 @@ int run(const std::vector<std::string>& argv) {
         jsonString(input).c_str(), jsonString(*output).c_str(), r.inputVertices, r.inputFaces,
         r.preparedFaces, r.counts.spheres, r.counts.segments, r.counts.triangles, r.counts.isolated,
         jsonString(toString(r.stopReason)).c_str(), r.totalMs, r.finalErrorRelative);
+    if (optimize) {
+      const OptimizeReport& o = optimized.optimize;
+      std::printf(
+          ", \"optimize\": {\"start_spheres\": %zu, \"collapses\": %zu, "
+          "\"connectivity_moves\": %zu, \"kept_sqem\": %s, \"sqem_ab_percent\": %.4f, "
+          "\"sqem_ba_percent\": %.4f, \"ab_percent\": %.4f, \"ba_percent\": %.4f, "
+          "\"time_ms\": %.3f}",
+          o.startSpheres, o.collapses, o.connectivityMoves, o.keptSqem ? "true" : "false",
+          o.sqemAbPercent, o.sqemBaPercent, o.abPercent, o.baPercent, o.optimizeMs);
+    }
     if (parsed.has("--assess"))
       std::printf(", \"assessment\": %s", assessmentJson(quality).c_str());
     std::printf("}\n");
@@ -118,6 +151,14 @@ int run(const std::vector<std::string>& argv) {
   std::printf("stopped    %s after %zu collapses\n", toString(r.stopReason), r.collapses);
   std::printf("time       %.1f ms (prepare %.1f, set-up %.1f, collapse %.1f, output %.1f)\n",
               r.totalMs, r.prepareMs, r.setupMs, r.collapseMs, r.outputMs);
+  if (optimize) {
+    const OptimizeReport& o = optimized.optimize;
+    std::printf("optimized  from %zu spheres: %zu measured collapses, %zu element moves%s\n",
+                o.startSpheres, o.collapses, o.connectivityMoves,
+                o.keptSqem ? " (SQEM alone was better: kept)" : "");
+    std::printf("           check %.2f%% / %.2f%% (SQEM alone %.2f%% / %.2f%%)\n", o.abPercent,
+                o.baPercent, o.sqemAbPercent, o.sqemBaPercent);
+  }
   std::printf("wrote      %s\n", output->c_str());
   if (parsed.has("--assess")) {
     std::printf("accuracy   (%zu samples each way)\n", samples);

@@ -1,0 +1,335 @@
+// The connectivity search of the optimiser: which spheres, joined how. The SQEM (Thiery, Guy,
+// Boubekeur 2013) ranks collapses by a quadric that ignores the surface between spheres; here a
+// move (a collapse, an element dropped, a triangle turned into segments, two segments closed into
+// a triangle) is ranked by the two-sided distance measured on samples, evaluated locally: only
+// the mesh samples whose nearest element changes are re-measured, and only the boundary of the
+// new elements is sampled afresh (the old boundary samples are dropped where a new element now
+// covers them). A collapse is followed by a short continuous fit (fit.cpp).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "optimize_internal.h"
+#include "spheremesh/sampling.h"
+#include "spheremesh/shape.h"
+
+namespace spheremesh::detail {
+namespace {
+
+using dvec3 = glm::dvec3;
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// The current model measured on the samples, ready for local evaluation of moves.
+struct State {
+  Model model;  // canonical
+  std::vector<ElemGeom> geoms;
+  std::vector<double> pointD;  // signed distance of each mesh point to the solid
+  std::vector<uint32_t> pointElem;
+  std::vector<dvec3> bPos;  // boundary samples
+  std::vector<double> bD;   // their distance to the mesh
+  std::vector<uint32_t> bElem;
+};
+
+// Score of a model from its sample distances: the sampled two-sided max, plus a small share of
+// 4-means both ways so that moves that do not change the max still rank by how much they help.
+struct Score {
+  double maxA = 0.0, maxB = 0.0, sumA = 0.0, sumB = 0.0;
+  size_t nA = 0, nB = 0;
+  void addA(double d) {
+    d = std::abs(d);
+    maxA = std::max(maxA, d);
+    const double d2 = d * d;
+    sumA += d2 * d2;
+    ++nA;
+  }
+  void addB(double d) {
+    maxB = std::max(maxB, d);
+    const double d2 = d * d;
+    sumB += d2 * d2;
+    ++nB;
+  }
+  double value() const {
+    const double ma = nA ? std::pow(sumA / double(nA), 0.25) : 0.0;
+    const double mb = nB ? std::pow(sumB / double(nB), 0.25) : 0.0;
+    return std::max(maxA, maxB) + 0.1 * (ma + mb);
+  }
+};
+
+double nearestAll(const std::vector<ElemGeom>& geoms, const dvec3& p, uint32_t* which,
+                  const std::vector<char>* skip = nullptr) {
+  double best = INFINITY;
+  uint32_t arg = UINT32_MAX;
+  for (uint32_t e = 0; e < geoms.size(); ++e) {
+    if (skip && (*skip)[e]) continue;
+    const ElemGeom& g = geoms[e];
+    if (glm::length(p - g.bc) - g.br >= best) continue;
+    const double d = elemDistance(g, p);
+    if (d < best) best = d, arg = e;
+  }
+  if (which) *which = arg;
+  return best;
+}
+
+State makeState(const Target& target, const Model& input, uint64_t seed) {
+  State s;
+  s.model = canonicalModel(input);
+  for (const Elem& e : s.model.elems) s.geoms.push_back(makeGeom(s.model.spheres, e));
+  s.pointD.resize(target.points.size());
+  s.pointElem.resize(target.points.size());
+  for (size_t i = 0; i < target.points.size(); ++i)
+    s.pointD[i] = nearestAll(s.geoms, target.points[i], &s.pointElem[i]);
+  for (const BoundarySample& b : sampleModelBoundary(s.model, target.boundarySamples, seed)) {
+    const dvec3 pos = boundaryPosition(s.geoms, b);
+    s.bPos.push_back(pos);
+    s.bD.push_back(target.distance.distance(glm::vec3(pos)));
+    s.bElem.push_back(b.elem);
+  }
+  return s;
+}
+
+Score currentScore(const State& s) {
+  Score sc;
+  for (double d : s.pointD) sc.addA(d);
+  for (double d : s.bD) sc.addB(d);
+  return sc;
+}
+
+// Boundary points of a set of elements alone (runtime sampling on a shape of just them).
+std::vector<dvec3> sampleElems(const std::vector<glm::dvec4>& spheres,
+                               const std::vector<Elem>& elems, size_t count, uint64_t seed) {
+  std::vector<uint32_t> index(spheres.size(), UINT32_MAX);
+  SphereMesh m;
+  auto idx = [&](uint32_t v) {
+    if (index[v] == UINT32_MAX) {
+      index[v] = uint32_t(m.spheres.size());
+      m.spheres.push_back({glm::vec3(spheres[v]), float(std::max(0.0, spheres[v].w))});
+    }
+    return index[v];
+  };
+  for (const Elem& e : elems) {
+    if (e.n == 1) idx(e.v[0]);
+    if (e.n == 2) m.segments.push_back({idx(e.v[0]), idx(e.v[1])});
+    if (e.n == 3) m.triangles.push_back({idx(e.v[0]), idx(e.v[1]), idx(e.v[2])});
+  }
+  std::vector<dvec3> out;
+  if (m.spheres.empty()) return out;
+  const Shape shape(m);
+  BoundarySampleSettings bs;
+  bs.count = count;
+  bs.seed = seed;
+  bs.maxCandidatesPerPoint = 20;
+  for (const SurfacePoint& p : sampleBoundary(shape, bs).points) out.push_back(dvec3(p.position));
+  return out;
+}
+
+// A move: the elements in `removed` go, `added` (over `spheres`, which may differ from the
+// state's spheres only at spheres no kept element uses) come in.
+struct Move {
+  std::vector<glm::dvec4> spheres;
+  std::vector<char> removed;
+  std::vector<Elem> added;
+};
+
+Score evaluate(const Target& target, const State& s, const Move& mv, size_t newSamples,
+               uint64_t seed) {
+  std::vector<ElemGeom> added;
+  for (const Elem& e : mv.added) added.push_back(makeGeom(mv.spheres, e));
+  Score sc;
+  for (size_t i = 0; i < target.points.size(); ++i) {
+    const dvec3& p = target.points[i];
+    double d = s.pointD[i];
+    if (mv.removed[s.pointElem[i]]) d = nearestAll(s.geoms, p, nullptr, &mv.removed);
+    for (const ElemGeom& g : added) {
+      if (glm::length(p - g.bc) - g.br >= d) continue;
+      d = std::min(d, elemDistance(g, p));
+    }
+    sc.addA(d);
+  }
+  const double tol = 1e-5 * target.diagonal;
+  for (size_t i = 0; i < s.bPos.size(); ++i) {
+    if (mv.removed[s.bElem[i]]) continue;
+    bool hidden = false;
+    for (const ElemGeom& g : added) {
+      if (glm::length(s.bPos[i] - g.bc) - g.br >= -tol) continue;
+      if (elemDistance(g, s.bPos[i]) < -tol) {
+        hidden = true;
+        break;
+      }
+    }
+    if (!hidden) sc.addB(s.bD[i]);
+  }
+  if (!mv.added.empty()) {
+    for (const dvec3& p : sampleElems(mv.spheres, mv.added, newSamples, seed)) {
+      bool hidden = false;
+      for (uint32_t e = 0; e < s.geoms.size() && !hidden; ++e) {
+        if (mv.removed[e]) continue;
+        const ElemGeom& g = s.geoms[e];
+        if (glm::length(p - g.bc) - g.br >= -tol) continue;
+        hidden = elemDistance(g, p) < -tol;
+      }
+      if (!hidden) sc.addB(target.distance.distance(glm::vec3(p)));
+    }
+  }
+  return sc;
+}
+
+// The collapse of sphere j into sphere i as a move; the merged sphere replaces i.
+Move collapseMove(const State& s, uint32_t i, uint32_t j, const glm::dvec4& merged) {
+  Move mv;
+  mv.spheres = s.model.spheres;
+  mv.spheres[i] = merged;
+  mv.removed.assign(s.model.elems.size(), 0);
+  for (size_t e = 0; e < s.model.elems.size(); ++e) {
+    const Elem& el = s.model.elems[e];
+    bool touches = false;
+    for (int k = 0; k < el.n; ++k) touches |= el.v[k] == i || el.v[k] == j;
+    if (!touches) continue;
+    mv.removed[e] = 1;
+    Elem n = el;
+    for (int k = 0; k < n.n; ++k)
+      if (n.v[k] == j) n.v[k] = i;
+    mv.added.push_back(n);
+  }
+  cleanElems(mv.added);
+  return mv;
+}
+
+// Candidate pairs: joined by an element, or overlapping spheres.
+std::vector<std::pair<uint32_t, uint32_t>> candidatePairs(const Model& m) {
+  std::vector<std::pair<uint32_t, uint32_t>> pairs;
+  for (const Elem& e : m.elems)
+    for (int a = 0; a < e.n; ++a)
+      for (int b = a + 1; b < e.n; ++b) pairs.push_back(std::minmax(e.v[a], e.v[b]));
+  for (uint32_t a = 0; a < m.spheres.size(); ++a)
+    for (uint32_t b = a + 1; b < m.spheres.size(); ++b)
+      if (glm::length(dvec3(m.spheres[a]) - dvec3(m.spheres[b])) < m.spheres[a].w + m.spheres[b].w)
+        pairs.push_back({a, b});
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return pairs;
+}
+
+}  // namespace
+
+void collapseMeasured(const Target& target, Model& model, const SearchOptions& options,
+                      std::vector<Model>* snapshots) {
+  const auto t0 = Clock::now();
+  model = canonicalModel(model);
+  fitModel(target, model, options.stepFit);
+  uint64_t step = 0;
+  for (;;) {
+    const size_t count = model.spheres.size();
+    const bool inverse = options.maxHausdorff > 0.0;
+    if (!inverse && count <= std::max<size_t>(1, options.targetSpheres)) break;
+    if (count <= 1) break;
+    const State s = makeState(target, model, target.seed + 31 * (++step));
+    if (inverse) {
+      const Score now = currentScore(s);
+      if (std::max(now.maxA, now.maxB) > options.maxHausdorff) break;
+      if (snapshots) snapshots->push_back(s.model);
+    }
+    const bool rushed = msSince(t0) > options.timeBudgetMs;
+    double bestValue = INFINITY;
+    Model best;
+    for (const auto& [i, j] : candidatePairs(s.model)) {
+      const glm::dvec4 a = s.model.spheres[i], b = s.model.spheres[j];
+      const glm::dvec4 variants[3] = {a, b, 0.5 * (a + b)};
+      for (int v = 0; v < (rushed ? 1 : 3); ++v) {
+        const glm::dvec4 merged = rushed ? 0.5 * (a + b) : variants[v];
+        const Move mv = collapseMove(s, i, j, merged);
+        const double value =
+            evaluate(target, s, mv, size_t(options.newBoundarySamples), target.seed + step).value();
+        if (value < bestValue) {
+          bestValue = value;
+          best = collapseModel(s.model, i, j, merged);
+        }
+      }
+    }
+    if (!std::isfinite(bestValue)) break;
+    model = canonicalModel(best);
+    if (!rushed) fitModel(target, model, options.stepFit);
+  }
+}
+
+int improveConnectivity(const Target& target, Model& model, const SearchOptions& options) {
+  const auto t0 = Clock::now();
+  int accepted = 0;
+  for (int round = 0; round < 4 && msSince(t0) < options.timeBudgetMs; ++round) {
+    State s = makeState(target, model, target.seed + 977 + round);
+    const double now = currentScore(s).value();
+    double bestValue = now;
+    Move bestMove;
+    const size_t ne = s.model.elems.size();
+    auto consider = [&](Move&& mv) {
+      const double v =
+          evaluate(target, s, mv, size_t(options.newBoundarySamples), target.seed + 5 + round)
+              .value();
+      if (v < bestValue * (1.0 - 1e-6)) bestValue = v, bestMove = std::move(mv);
+    };
+    std::vector<int> uses(s.model.spheres.size(), 0);
+    for (const Elem& e : s.model.elems)
+      for (int k = 0; k < e.n; ++k) ++uses[e.v[k]];
+    for (size_t e = 0; e < ne; ++e) {
+      const Elem& el = s.model.elems[e];
+      if (el.n == 1) continue;
+      // Drop the element (its corners stay as spheres where nothing else uses them).
+      Move drop;
+      drop.spheres = s.model.spheres;
+      drop.removed.assign(ne, 0);
+      drop.removed[e] = 1;
+      for (int k = 0; k < el.n; ++k)
+        if (uses[el.v[k]] == 1) drop.added.push_back({1, {el.v[k], el.v[k], el.v[k]}});
+      consider(std::move(drop));
+      if (el.n == 3) {
+        // A triangle to its three sides, or to two of them.
+        for (int skip = -1; skip < 3; ++skip) {
+          Move sides;
+          sides.spheres = s.model.spheres;
+          sides.removed.assign(ne, 0);
+          sides.removed[e] = 1;
+          for (int k = 0; k < 3; ++k)
+            if (k != skip) sides.added.push_back({2, {el.v[k], el.v[(k + 1) % 3], el.v[k]}});
+          cleanElems(sides.added);
+          consider(std::move(sides));
+        }
+      }
+    }
+    // Two segments sharing a sphere, closed into a triangle.
+    for (size_t e = 0; e < ne; ++e)
+      for (size_t f = e + 1; f < ne; ++f) {
+        const Elem &a = s.model.elems[e], &b = s.model.elems[f];
+        if (a.n != 2 || b.n != 2) continue;
+        uint32_t shared = UINT32_MAX, x = 0, y = 0;
+        for (int p = 0; p < 2; ++p)
+          for (int q = 0; q < 2; ++q)
+            if (a.v[p] == b.v[q]) shared = a.v[p], x = a.v[1 - p], y = b.v[1 - q];
+        if (shared == UINT32_MAX) continue;
+        Move tri;
+        tri.spheres = s.model.spheres;
+        tri.removed.assign(ne, 0);
+        tri.removed[e] = tri.removed[f] = 1;
+        tri.added.push_back({3, {shared, x, y}});
+        consider(std::move(tri));
+      }
+    if (bestMove.removed.empty()) break;
+    std::vector<Elem> elems;
+    for (size_t e = 0; e < ne; ++e)
+      if (!bestMove.removed[e]) elems.push_back(s.model.elems[e]);
+    for (const Elem& e : bestMove.added) elems.push_back(e);
+    cleanElems(elems);
+    model.spheres = bestMove.spheres;
+    model.elems = elems;
+    model = canonicalModel(model);
+    fitModel(target, model, options.stepFit);
+    ++accepted;
+  }
+  return accepted;
+}
+
+}  // namespace spheremesh::detail

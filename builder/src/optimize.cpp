@@ -1,0 +1,164 @@
+// The optimiser's pipeline (optimize.h): SQEM at a finer resolution, a collapse to the target
+// with the measured two-sided distance as its cost (connectivity_search.cpp), element moves, a
+// final continuous fit (fit.cpp), and a check against the plain SQEM result so that the
+// optimiser never returns something worse than what it was given.
+#include "spheremesh/optimize.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "optimize_internal.h"
+
+namespace spheremesh {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+double worst(const AssessmentResult& r) {
+  return std::max(r.meshToSphereMesh.maxPercent, r.sphereMeshToMesh.maxPercent);
+}
+
+detail::FitOptions finalFit() {
+  detail::FitOptions f;
+  f.outerIterations = 4;
+  f.innerIterations = 30;
+  return f;
+}
+
+}  // namespace
+
+AssessmentResult measure(const TriangleMesh& mesh, const SphereMesh& model, size_t samples,
+                         uint64_t seed) {
+  AssessmentSettings as;
+  as.meshSamples = as.boundarySamples = samples;
+  as.seed = seed;
+  as.threads = 1;
+  return assess(mesh, model, as);
+}
+
+SphereMesh optimizeSphereMesh(const TriangleMesh& mesh, const SphereMesh& model,
+                              const OptimizeSettings& settings, OptimizeReport* report) {
+  const auto t0 = Clock::now();
+  OptimizeReport local;
+  OptimizeReport& rep = report ? *report : local;
+  const AssessmentResult before = measure(mesh, model, settings.checkSamples, settings.seed);
+  rep.sqemAbPercent = before.meshToSphereMesh.maxPercent;
+  rep.sqemBaPercent = before.sphereMeshToMesh.maxPercent;
+  const detail::Target target =
+      detail::makeTarget(mesh, settings.meshSamples, settings.boundarySamples, settings.seed);
+  detail::Model m = detail::toModel(model);
+  detail::SearchOptions so;
+  so.timeBudgetMs = settings.timeBudgetMs;
+  rep.connectivityMoves = size_t(detail::improveConnectivity(target, m, so));
+  detail::fitModel(target, m, finalFit());
+  SphereMesh out = detail::toSphereMesh(m);
+  const AssessmentResult after = measure(mesh, out, settings.checkSamples, settings.seed);
+  if (worst(after) < worst(before)) {
+    rep.abPercent = after.meshToSphereMesh.maxPercent;
+    rep.baPercent = after.sphereMeshToMesh.maxPercent;
+  } else {
+    out = canonicalize(model);
+    rep.keptSqem = true;
+    rep.abPercent = rep.sqemAbPercent;
+    rep.baPercent = rep.sqemBaPercent;
+  }
+  rep.optimizeMs = msSince(t0);
+  return out;
+}
+
+OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& build,
+                              const OptimizeSettings& settings) {
+  const auto t0 = Clock::now();
+  OptimizeResult result;
+  OptimizeReport& rep = result.optimize;
+  const bool inverse = settings.maxHausdorffPercent > 0.0;
+  BuildSettings b = build;
+  b.maxError = -1.0;
+  if (b.targetSpheres == 0) b.targetSpheres = 64;
+  const detail::Target target =
+      detail::makeTarget(mesh, settings.meshSamples, settings.boundarySamples, settings.seed);
+  detail::SearchOptions so;
+  so.targetSpheres = b.targetSpheres;
+  so.timeBudgetMs = settings.timeBudgetMs * 0.7;
+
+  if (inverse) {
+    // Start fine enough to be under the bound, collapse with measured cost while the sampled
+    // error stays under it, then take the smallest snapshot that passes the check.
+    BuildSettings fine = b;
+    fine.targetSpheres = 96;
+    result.build = buildSphereMesh(mesh, fine);
+    rep.startSpheres = result.build.mesh.spheres.size();
+    const AssessmentResult start =
+        measure(mesh, result.build.mesh, settings.checkSamples, settings.seed);
+    rep.sqemAbPercent = start.meshToSphereMesh.maxPercent;
+    rep.sqemBaPercent = start.sphereMeshToMesh.maxPercent;
+    detail::Model m = detail::toModel(result.build.mesh);
+    so.maxHausdorff = settings.maxHausdorffPercent / 100.0 * target.diagonal;
+    std::vector<detail::Model> snapshots;
+    detail::collapseMeasured(target, m, so, &snapshots);
+    SphereMesh chosen = result.build.mesh;
+    AssessmentResult chosenQ = start;
+    rep.keptSqem = true;
+    for (size_t k = snapshots.size(); k-- > 0;) {
+      detail::Model s = snapshots[k];
+      const SphereMesh candidate = detail::toSphereMesh(s);
+      const AssessmentResult q = measure(mesh, candidate, settings.checkSamples, settings.seed);
+      if (worst(q) <= settings.maxHausdorffPercent) {
+        if (candidate.spheres.size() < chosen.spheres.size() || worst(chosenQ) > worst(q)) {
+          chosen = candidate;
+          chosenQ = q;
+          rep.keptSqem = false;
+        }
+        break;
+      }
+    }
+    rep.collapses = rep.startSpheres - chosen.spheres.size();
+    rep.abPercent = chosenQ.meshToSphereMesh.maxPercent;
+    rep.baPercent = chosenQ.sphereMeshToMesh.maxPercent;
+    result.build.mesh = chosen;
+  } else {
+    result.build = buildSphereMesh(mesh, b);
+    const AssessmentResult sqem =
+        measure(mesh, result.build.mesh, settings.checkSamples, settings.seed);
+    rep.sqemAbPercent = sqem.meshToSphereMesh.maxPercent;
+    rep.sqemBaPercent = sqem.sphereMeshToMesh.maxPercent;
+    BuildSettings fine = b;
+    fine.targetSpheres = size_t(std::ceil(settings.startFactor * double(b.targetSpheres)));
+    detail::Model m;
+    if (fine.targetSpheres > b.targetSpheres &&
+        result.build.report.preparedVertices > b.targetSpheres) {
+      const BuildResult start = buildSphereMesh(mesh, fine);
+      m = detail::toModel(start.mesh);
+    } else {
+      m = detail::toModel(result.build.mesh);
+    }
+    rep.startSpheres = m.spheres.size();
+    detail::collapseMeasured(target, m, so, nullptr);
+    rep.collapses = rep.startSpheres - m.spheres.size();
+    so.timeBudgetMs = std::max(0.0, settings.timeBudgetMs * 0.85 - msSince(t0));
+    rep.connectivityMoves = size_t(detail::improveConnectivity(target, m, so));
+    detail::fitModel(target, m, finalFit());
+    const SphereMesh out = detail::toSphereMesh(m);
+    const AssessmentResult q = measure(mesh, out, settings.checkSamples, settings.seed);
+    if (worst(q) < worst(sqem)) {
+      result.build.mesh = out;
+      rep.abPercent = q.meshToSphereMesh.maxPercent;
+      rep.baPercent = q.sphereMeshToMesh.maxPercent;
+    } else {
+      rep.keptSqem = true;
+      rep.abPercent = rep.sqemAbPercent;
+      rep.baPercent = rep.sqemBaPercent;
+    }
+  }
+  result.build.report.counts = countElements(result.build.mesh);
+  rep.optimizeMs = msSince(t0);
+  result.build.report.totalMs = rep.optimizeMs;
+  return result;
+}
+
+}  // namespace spheremesh

@@ -1,0 +1,281 @@
+// Geometry of the optimiser: the mutable sphere/element model, exact element distances in double
+// with the weights of the nearest interpolated sphere, and the sample sets both ways.
+//
+// For an element with corners (c_k, r_k), the signed distance of a point p is
+// d(p) = min_w |p - c(w)| - r(w) over the weights w of the element (DESIGN.md, "Exact geometry";
+// the formulas of the runtime's primitive.cpp, here in double). By the envelope theorem the
+// derivative of d with respect to c_k is -w_k n and with respect to r_k is -w_k, where w is the
+// minimiser and n = unit(p - c(w)): the fit needs nothing else.
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "optimize_internal.h"
+#include "spheremesh/sampling.h"
+#include "spheremesh/shape.h"
+
+namespace spheremesh::detail {
+namespace {
+
+using dvec3 = glm::dvec3;
+
+dvec3 perpendicular(dvec3 u) {
+  dvec3 other = std::abs(u.x) <= std::abs(u.y) && std::abs(u.x) <= std::abs(u.z) ? dvec3(1, 0, 0)
+                : std::abs(u.y) <= std::abs(u.z)                                 ? dvec3(0, 1, 0)
+                                                                                 : dvec3(0, 0, 1);
+  return glm::normalize(glm::cross(u, other));
+}
+
+// Round cone between corners a and b of g (indices into g.c); the weights land on a and b.
+ElemHit coneHit(const ElemGeom& g, int a, int b, const dvec3& p) {
+  ElemHit h;
+  h.w = {0.0, 0.0, 0.0};
+  const dvec3 c0 = g.c[a], d = g.c[b] - c0;
+  const double r0 = g.r[a], dr = g.r[b] - r0, L = glm::length(d);
+  double t;
+  if (std::abs(dr) >= L) {
+    t = dr >= 0.0 ? 1.0 : 0.0;  // one end sphere holds the other: the primitive is that sphere
+  } else {
+    const dvec3 u = d / L, q = p - c0;
+    const double x = glm::dot(q, u), y = glm::length(q - x * u);
+    t = std::clamp((x + y * dr / std::sqrt((L - dr) * (L + dr))) / L, 0.0, 1.0);
+  }
+  const dvec3 c = c0 + t * d;
+  const dvec3 diff = p - c;
+  const double len = glm::length(diff);
+  h.n = len > 0.0 ? diff / len : (L > 0.0 ? perpendicular(d / L) : dvec3(0, 0, 1));
+  h.d = len - (r0 + t * dr);
+  h.w[a] = 1.0 - t;
+  h.w[b] = t;
+  return h;
+}
+
+}  // namespace
+
+void cleanElems(std::vector<Elem>& elems) {
+  for (Elem& e : elems) {
+    // Drop repeated corners, keeping the order of first appearance (orientation).
+    std::array<uint32_t, 3> v{};
+    uint8_t n = 0;
+    for (int k = 0; k < e.n; ++k)
+      if (std::find(v.begin(), v.begin() + n, e.v[k]) == v.begin() + n) v[n++] = e.v[k];
+    e.n = n;
+    e.v = v;
+    for (int k = n; k < 3; ++k) e.v[k] = e.v[0];
+  }
+  auto key = [](const Elem& e) {
+    std::array<uint32_t, 3> s{UINT32_MAX, UINT32_MAX, UINT32_MAX};
+    for (int k = 0; k < e.n; ++k) s[k] = e.v[k];
+    // Insertion sort of at most three (std::sort here trips GCC 12's -Warray-bounds).
+    for (int a = 1; a < e.n; ++a)
+      for (int b = a; b > 0 && s[b - 1] > s[b]; --b) std::swap(s[b - 1], s[b]);
+    return s;
+  };
+  std::vector<Elem> out;
+  std::vector<std::array<uint32_t, 3>> keys;
+  // Larger elements first so a smaller one contained in a kept one is recognised.
+  for (int size = 3; size >= 1; --size)
+    for (const Elem& e : elems) {
+      if (e.n != size) continue;
+      const auto k = key(e);
+      bool covered = false;
+      for (size_t i = 0; i < out.size() && !covered; ++i) {
+        const auto& o = keys[i];
+        int found = 0;
+        for (int a = 0; a < e.n; ++a)
+          for (int b = 0; b < out[i].n; ++b)
+            if (k[a] == o[b]) ++found;
+        covered = found == e.n;
+      }
+      if (covered) continue;
+      out.push_back(e);
+      keys.push_back(k);
+    }
+  elems = std::move(out);
+}
+
+Model toModel(const SphereMesh& input) {
+  const SphereMesh mesh = canonicalize(input);
+  Model m;
+  for (const Sphere& s : mesh.spheres)
+    m.spheres.push_back(glm::dvec4(glm::dvec3(s.center), s.radius));
+  std::vector<char> used(mesh.spheres.size(), 0);
+  for (const Segment& s : mesh.segments) used[s.a] = used[s.b] = 1;
+  for (const Triangle& t : mesh.triangles) used[t.a] = used[t.b] = used[t.c] = 1;
+  for (uint32_t i = 0; i < mesh.spheres.size(); ++i)
+    if (!used[i]) m.elems.push_back({1, {i, i, i}});
+  for (const Segment& s : mesh.segments) m.elems.push_back({2, {s.a, s.b, s.a}});
+  for (const Triangle& t : mesh.triangles) m.elems.push_back({3, {t.a, t.b, t.c}});
+  return m;
+}
+
+SphereMesh toSphereMesh(const Model& model) {
+  std::vector<uint32_t> index(model.spheres.size(), UINT32_MAX);
+  SphereMesh raw;
+  for (const Elem& e : model.elems)
+    for (int k = 0; k < e.n; ++k)
+      if (index[e.v[k]] == UINT32_MAX) index[e.v[k]] = 0;
+  for (uint32_t i = 0; i < model.spheres.size(); ++i) {
+    if (index[i] == UINT32_MAX) continue;
+    index[i] = uint32_t(raw.spheres.size());
+    const glm::dvec4& s = model.spheres[i];
+    raw.spheres.push_back({glm::vec3(s), float(std::max(0.0, s.w))});
+  }
+  for (const Elem& e : model.elems) {
+    if (e.n == 2) raw.segments.push_back({index[e.v[0]], index[e.v[1]]});
+    if (e.n == 3) raw.triangles.push_back({index[e.v[0]], index[e.v[1]], index[e.v[2]]});
+  }
+  return canonicalize(raw);
+}
+
+Model collapseModel(const Model& model, uint32_t kept, uint32_t removed, const glm::dvec4& merged) {
+  Model m = model;
+  m.spheres[kept] = merged;
+  for (Elem& e : m.elems)
+    for (int k = 0; k < e.n; ++k)
+      if (e.v[k] == removed) e.v[k] = kept;
+  cleanElems(m.elems);
+  m.spheres.erase(m.spheres.begin() + removed);
+  for (Elem& e : m.elems)
+    for (int k = 0; k < 3; ++k)
+      if (e.v[k] > removed) --e.v[k];
+  return m;
+}
+
+ElemGeom makeGeom(const std::vector<glm::dvec4>& spheres, const Elem& e) {
+  ElemGeom g;
+  g.n = e.n;
+  g.v = e.v;
+  for (int k = 0; k < 3; ++k) {
+    const glm::dvec4& s = spheres[e.v[k < e.n ? k : 0]];
+    g.c[k] = dvec3(s);
+    g.r[k] = std::max(0.0, s.w);
+  }
+  dvec3 mean(0.0);
+  for (int k = 0; k < e.n; ++k) mean += g.c[k];
+  g.bc = mean / double(e.n);
+  for (int k = 0; k < e.n; ++k) g.br = std::max(g.br, glm::length(g.c[k] - g.bc) + g.r[k]);
+  if (e.n == 3) {
+    const dvec3 e1 = g.c[1] - g.c[0], e2 = g.c[2] - g.c[0];
+    const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
+    const double det = g11 * g22 - g12 * g12;
+    if (det > 1e-12 * g11 * g22 && det > 0.0) {
+      const double i11 = g22 / det, i12 = -g12 / det, i22 = g11 / det;
+      const double a = i11 * (g.r[0] - g.r[1]) + i12 * (g.r[0] - g.r[2]);
+      const double b = i12 * (g.r[0] - g.r[1]) + i22 * (g.r[0] - g.r[2]);
+      const dvec3 npar = a * e1 + b * e2;
+      const double s2 = 1.0 - glm::dot(npar, npar);
+      if (s2 > 1e-12) {
+        g.plane = true;
+        g.m = glm::normalize(glm::cross(e1, e2));
+        g.sinPlane = std::sqrt(s2);
+        g.nPlus = npar + g.sinPlane * g.m;
+        g.nMinus = npar - g.sinPlane * g.m;
+        g.dual1 = i11 * e1 + i12 * e2;
+        g.dual2 = i12 * e1 + i22 * e2;
+      }
+    }
+  }
+  return g;
+}
+
+ElemHit closestOnElem(const ElemGeom& g, const dvec3& p) {
+  if (g.n == 1) {
+    ElemHit h;
+    const dvec3 diff = p - g.c[0];
+    const double len = glm::length(diff);
+    h.n = len > 0.0 ? diff / len : dvec3(0, 0, 1);
+    h.d = len - g.r[0];
+    return h;
+  }
+  if (g.n == 2) return coneHit(g, 0, 1, p);
+  bool use[3] = {true, true, true};
+  if (g.plane) {
+    // Oblique projection along n+ (above the centre plane) or n- (below) onto the plane.
+    const dvec3 q = p - g.c[0];
+    const double h = glm::dot(g.m, q);
+    const dvec3& n = h >= 0.0 ? g.nPlus : g.nMinus;
+    const double lambda = std::abs(h) / g.sinPlane;
+    const dvec3 x = q - lambda * n;
+    const double w1 = glm::dot(g.dual1, x), w2 = glm::dot(g.dual2, x), w0 = 1.0 - w1 - w2;
+    if (w0 >= 0.0 && w1 >= 0.0 && w2 >= 0.0) {
+      ElemHit hit;
+      hit.w = {w0, w1, w2};
+      hit.n = n;
+      hit.d = lambda - (w0 * g.r[0] + w1 * g.r[1] + w2 * g.r[2]);
+      return hit;
+    }
+    // Convexity: only edges opposite a negative weight can hold the minimum.
+    use[0] = w2 < 0.0, use[1] = w0 < 0.0, use[2] = w1 < 0.0;
+  }
+  ElemHit best;
+  best.d = INFINITY;
+  const int ends[3][2] = {{0, 1}, {1, 2}, {2, 0}};
+  for (int k = 0; k < 3; ++k) {
+    if (!use[k]) continue;
+    const ElemHit h = coneHit(g, ends[k][0], ends[k][1], p);
+    if (h.d < best.d) best = h;
+  }
+  return best;
+}
+
+dvec3 boundaryPosition(const std::vector<ElemGeom>& geoms, const BoundarySample& s) {
+  const ElemGeom& g = geoms[s.elem];
+  dvec3 c(0.0);
+  double r = 0.0;
+  for (int k = 0; k < g.n; ++k) {
+    c += s.w[k] * g.c[k];
+    r += s.w[k] * g.r[k];
+  }
+  return c + r * s.n;
+}
+
+Target makeTarget(const TriangleMesh& mesh, size_t samples, size_t boundarySamples, uint64_t seed) {
+  Target t;
+  t.mesh = &mesh;
+  t.distance = TriangleMeshDistance(mesh);
+  t.diagonal = std::max(1e-30, double(boundingBoxDiagonal(mesh)));
+  t.boundarySamples = boundarySamples;
+  t.seed = seed;
+  std::vector<char> used(mesh.positions.size(), 0);
+  for (const glm::uvec3& f : mesh.triangles) used[f[0]] = used[f[1]] = used[f[2]] = 1;
+  for (size_t i = 0; i < mesh.positions.size(); ++i)
+    if (used[i]) t.points.push_back(dvec3(mesh.positions[i]));
+  for (const SurfacePoint& s : sampleTriangleMesh(mesh, samples, seed))
+    t.points.push_back(dvec3(s.position));
+  return t;
+}
+
+std::vector<BoundarySample> sampleModelBoundary(const Model& model, size_t count, uint64_t seed) {
+  std::vector<BoundarySample> out;
+  // The model is canonical (canonicalModel()), so element i is the shape's primitive i.
+  const SphereMesh mesh = toSphereMesh(model);
+  if (mesh.spheres.empty()) return out;
+  const Shape shape(mesh);
+  BoundarySampleSettings bs;
+  bs.count = count;
+  bs.seed = seed;
+  bs.maxCandidatesPerPoint = 50;
+  const BoundarySamples samples = sampleBoundary(shape, bs);
+  std::vector<ElemGeom> geoms;
+  geoms.reserve(model.elems.size());
+  for (const Elem& e : model.elems) geoms.push_back(makeGeom(model.spheres, e));
+  out.reserve(samples.points.size());
+  for (const SurfacePoint& sp : samples.points) {
+    if (sp.element >= geoms.size()) continue;
+    BoundarySample b;
+    b.elem = sp.element;
+    const ElemHit h = closestOnElem(geoms[b.elem], dvec3(sp.position));
+    b.w = h.w;
+    b.n = h.n;
+    out.push_back(b);
+  }
+  return out;
+}
+
+Model canonicalModel(const Model& model) {
+  return toModel(toSphereMesh(model));
+}
+
+}  // namespace spheremesh::detail

@@ -1,0 +1,144 @@
+#pragma once
+// Private pieces of the sphere-mesh optimiser (optimize.h): a mutable model of spheres and
+// elements, exact element distances in double that also return the interpolation weights of the
+// nearest interpolated sphere (the gradient of a distance with respect to the sphere parameters
+// follows from them by the envelope theorem), the sample sets both ways, the continuous fit
+// (fit.cpp) and the connectivity search (connectivity_search.cpp).
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "spheremesh/sphere_mesh.h"
+#include "spheremesh/triangle_distance.h"
+#include "spheremesh/triangle_mesh.h"
+
+namespace spheremesh::detail {
+
+// An element over 1 (an isolated sphere), 2 (a segment) or 3 (a triangle) spheres.
+struct Elem {
+  uint8_t n = 1;
+  std::array<uint32_t, 3> v{0, 0, 0};
+};
+
+// Spheres (xyz = centre, w = radius) and elements; every sphere is in at least one element.
+struct Model {
+  std::vector<glm::dvec4> spheres;
+  std::vector<Elem> elems;
+};
+
+// The model of a sphere-mesh: isolated spheres, then segments, then triangles of its canonical
+// form, so element i is Shape's primitive i.
+Model toModel(const SphereMesh& mesh);
+// The canonical sphere-mesh of a model (unused spheres dropped, indices compacted).
+SphereMesh toSphereMesh(const Model& model);
+// The model in canonical order (toModel(toSphereMesh(model))): what sampling expects.
+Model canonicalModel(const Model& model);
+// Merges sphere `removed` into sphere `kept` (which becomes `merged`), degrades and dedupes the
+// elements (TGB13 3.1) and drops the removed sphere (higher indices shift down).
+Model collapseModel(const Model& model, uint32_t kept, uint32_t removed, const glm::dvec4& merged);
+// Removes repeated corners, duplicates, elements contained in another's corner set.
+void cleanElems(std::vector<Elem>& elems);
+
+// Precomputed constants of one element for distance queries (DESIGN.md, "Exact geometry").
+struct ElemGeom {
+  uint8_t n = 1;
+  std::array<uint32_t, 3> v{0, 0, 0};
+  std::array<glm::dvec3, 3> c{};
+  std::array<double, 3> r{};
+  bool plane = false;  // triangle with tangent planes
+  glm::dvec3 m{0.0}, nPlus{0.0}, nMinus{0.0}, dual1{0.0}, dual2{0.0};
+  double sinPlane = 0.0;
+  glm::dvec3 bc{0.0};  // bounding sphere: |p - bc| - br <= distance
+  double br = 0.0;
+};
+
+// Constants of element @p e over @p spheres.
+ElemGeom makeGeom(const std::vector<glm::dvec4>& spheres, const Elem& e);
+
+// Nearest interpolated sphere of an element to a point: d = |p - c(w)| - r(w) minimised over the
+// weights w (the exact signed distance of the primitive), the weights, and n = unit(p - c(w)).
+struct ElemHit {
+  double d = 0.0;
+  std::array<double, 3> w{1.0, 0.0, 0.0};
+  glm::dvec3 n{0.0, 0.0, 1.0};
+};
+
+// Exact signed distance and weights for @p p.
+ElemHit closestOnElem(const ElemGeom& g, const glm::dvec3& p);
+// Signed distance only.
+inline double elemDistance(const ElemGeom& g, const glm::dvec3& p) {
+  return closestOnElem(g, p).d;
+}
+
+// A boundary sample that moves with the spheres: the point c(w) + r(w) n of element `elem`.
+struct BoundarySample {
+  uint32_t elem = 0;
+  std::array<double, 3> w{1.0, 0.0, 0.0};
+  glm::dvec3 n{0.0, 0.0, 1.0};
+};
+
+// Position of a boundary sample over @p geoms.
+glm::dvec3 boundaryPosition(const std::vector<ElemGeom>& geoms, const BoundarySample& s);
+
+// The fixed data of one optimisation: the mesh, its samples, its distance structure.
+struct Target {
+  const TriangleMesh* mesh = nullptr;
+  std::vector<glm::dvec3> points;  // mesh vertices and area-uniform samples
+  TriangleMeshDistance distance;
+  double diagonal = 1.0;
+  size_t boundarySamples = 2000;
+  uint64_t seed = 1;
+};
+
+// Builds the target: every vertex plus @p samples area-uniform points.
+Target makeTarget(const TriangleMesh& mesh, size_t samples, size_t boundarySamples, uint64_t seed);
+
+// Area-uniform boundary samples of a canonical @p model (runtime sampleBoundary), parameterised
+// by element.
+std::vector<BoundarySample> sampleModelBoundary(const Model& model, size_t count, uint64_t seed);
+
+// How the continuous fit runs.
+struct FitOptions {
+  int outerIterations = 4;   // resample the boundary and rebuild candidate lists this often
+  int innerIterations = 25;  // L-BFGS iterations per outer iteration
+  double power = 12.0;       // p of the p-mean surrogate of the max
+  double boundaryWeight = 1.0;
+};
+
+// Moves centres and radii to lower a p-mean of the exact distances both ways (mesh samples to
+// the solid, absolute signed distance so engulfed points count; boundary samples to the mesh),
+// by L-BFGS. Returns the two maxima (A->B, B->A) measured on the samples at the end.
+void fitModel(const Target& target, Model& model, const FitOptions& options);
+
+// Sampled error of a model, in model units.
+struct SampledError {
+  double ab = 0.0, ba = 0.0;
+  double max() const { return ab > ba ? ab : ba; }
+};
+// Measures @p model on the target's samples (the boundary freshly sampled).
+SampledError sampledError(const Target& target, const Model& model);
+
+// The connectivity search state and moves (connectivity_search.cpp).
+struct SearchOptions {
+  size_t targetSpheres = 0;    // collapse down to this (0: no target)
+  double maxHausdorff = -1.0;  // inverse mode: stop before the sampled error passes this
+  FitOptions stepFit{1, 8, 12.0, 1.0};
+  int newBoundarySamples = 96;
+  double timeBudgetMs = 8000.0;
+};
+
+// Collapses @p model with a measured-error cost until the target is reached (or, in the inverse
+// mode, until the next collapse would pass the bound), refitting after every collapse. In the
+// inverse mode, @p snapshots receives every model that met the bound, largest first.
+void collapseMeasured(const Target& target, Model& model, const SearchOptions& options,
+                      std::vector<Model>* snapshots);
+
+// Tries element moves at a fixed sphere count (drop an element, a triangle to its segments, a
+// segment to a triangle with a neighbour); keeps each that lowers the sampled error.
+int improveConnectivity(const Target& target, Model& model, const SearchOptions& options);
+
+}  // namespace spheremesh::detail
