@@ -318,7 +318,12 @@ TriangleMesh readTriangleMesh(const std::string& path, const InputOptions& optio
     throw Error(path + ": unknown mesh format '" + ext +
                 "' (expected obj, off, ply, stl, gltf or glb)");
   }
-  if (mesh.triangles.empty()) throw Error(path + ": mesh has no faces");
+  if (mesh.triangles.empty())
+    // OpenMesh silently skips lines it cannot parse (a "nan" coordinate, a face naming a
+    // vertex that never came), so "no faces" may stem from malformed lines: say so.
+    throw Error(path +
+                ": mesh has no faces (or none that could be read: check for malformed "
+                "vertex or face lines)");
   validateOrThrow(mesh, path);
   if (!options.prepare) {
     if (report) {

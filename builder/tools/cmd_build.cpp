@@ -6,6 +6,7 @@
 #include "report.h"
 #include "spheremesh/assessment.h"
 #include "spheremesh/builder.h"
+#include "spheremesh/error.h"
 #include "spheremesh/mesh_input.h"
 #include "spheremesh/optimize.h"
 #include "spheremesh/sphere_mesh_io.h"
@@ -99,7 +100,11 @@ int run(const std::vector<std::string>& argv) {
       result = optimized.build;
       bar.update(1.0f);
     } else {
-      result = buildSphereMesh(mesh, settings, callbacks);
+      try {
+        result = buildSphereMesh(mesh, settings, callbacks);
+      } catch (const Error& e) {
+        throw Error(input + ": " + e.what());  // the builder does not know the file's name
+      }
     }
   }
   WriteOptions writeOptions;
