@@ -1,0 +1,433 @@
+// Ray casts against oracles: for single primitives, dense sampling of the exact signed distance
+// along the line with bisection at the sign changes; for shapes, sphere tracing on the exact
+// signed distance (it never overshoots, since |sd| is a lower bound on the distance to the
+// boundary). Named cases: starting inside, grazing a cap, parallel to a cone, zero length,
+// reversed, through the seam between two primitives, tiny radii, reduced primitives.
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include "spheremesh/raycast.h"
+#include "spheremesh/shape.h"
+
+namespace spheremesh {
+namespace {
+
+// A random sphere-mesh whose elements join nearby spheres (as in test_shape.cpp).
+SphereMesh randomMesh(uint32_t seed, int sphereCount = 40) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), r(0.0f, 0.25f);
+  SphereMesh mesh;
+  for (int i = 0; i < sphereCount; ++i)
+    mesh.spheres.push_back({{u(rng), u(rng), u(rng)}, i % 7 == 0 ? 0.0f : r(rng)});
+  auto nearest = [&](uint32_t i, int k) {
+    std::vector<uint32_t> order(mesh.spheres.size());
+    for (uint32_t j = 0; j < order.size(); ++j) order[j] = j;
+    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+      float da = glm::length(mesh.spheres[a].center - mesh.spheres[i].center);
+      float db = glm::length(mesh.spheres[b].center - mesh.spheres[i].center);
+      return da < db || (da == db && a < b);
+    });
+    return order[1 + k];
+  };
+  std::set<std::pair<uint32_t, uint32_t>> segs;
+  std::set<std::array<uint32_t, 3>> tris;
+  for (uint32_t i = 0; i + 4 < mesh.spheres.size(); ++i) {
+    int pick = int(rng() % 3);
+    if (pick == 0) {
+      uint32_t j = nearest(i, int(rng() % 2));
+      if (segs.insert(std::minmax(i, j)).second) mesh.segments.push_back({i, j});
+    } else if (pick == 1) {
+      uint32_t j = nearest(i, 0), k = nearest(i, 1);
+      std::array<uint32_t, 3> key{i, j, k};
+      std::sort(key.begin(), key.end());
+      if (tris.insert(key).second) mesh.triangles.push_back({i, j, k});
+    }
+  }
+  return mesh;
+}
+
+Primitive randomPrimitive(std::mt19937& rng, int corners) {
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), r(0.0f, 0.6f);
+  Sphere s[3];
+  for (Sphere& x : s) x = {{u(rng), u(rng), u(rng)}, r(rng)};
+  if (corners == 1) return makeSphere(s[0]);
+  if (corners == 2) return makeRoundCone(s[0], s[1]);
+  return makeWedge(s[0], s[1], s[2]);
+}
+
+// Oracle for one primitive: the interval where the exact signed distance is negative, by dense
+// sampling over [-T, T] and bisection at the first and last sign change. Returns false when
+// no sample is inside; @p minDistance gets the smallest sampled distance.
+bool oracleInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, float T, float& enter,
+                    float& exit, float& minDistance) {
+  const int n = 20000;
+  auto f = [&](float t) { return signedDistance(prim, o + t * d); };
+  auto bisect = [&](float a, float b) {  // f(a) >= 0 > f(b) or the reverse
+    bool aOut = f(a) >= 0.0f;
+    for (int k = 0; k < 60; ++k) {
+      float m = 0.5f * (a + b);
+      if ((f(m) >= 0.0f) == aOut)
+        a = m;
+      else
+        b = m;
+    }
+    return 0.5f * (a + b);
+  };
+  minDistance = INFINITY;
+  int first = -1, last = -1;
+  for (int i = 0; i <= n; ++i) {
+    float t = -T + 2.0f * T * float(i) / float(n);
+    float v = f(t);
+    minDistance = std::min(minDistance, v);
+    if (v < 0.0f) {
+      if (first < 0) first = i;
+      last = i;
+    }
+  }
+  if (first < 0) return false;
+  auto at = [&](int i) { return -T + 2.0f * T * float(i) / float(n); };
+  enter = first == 0 ? -T : bisect(at(first - 1), at(first));
+  exit = last == n ? T : bisect(at(last), at(last + 1));
+  return true;
+}
+
+TEST(RaycastPrimitive, LineIntervalMatchesDenseSamplingOracle) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  int hits = 0, checked = 0;
+  for (int corners = 1; corners <= 3; ++corners) {
+    for (int k = 0; k < 300; ++k) {
+      Primitive prim = randomPrimitive(rng, corners);
+      glm::vec3 o(2.0f * u(rng), 2.0f * u(rng), 2.0f * u(rng));
+      glm::vec3 d = glm::normalize(0.7f * glm::vec3(u(rng), u(rng), u(rng)) - o);
+      float e0, e1, minD;
+      bool want = oracleInterval(prim, o, d, 6.0f, e0, e1, minD);
+      std::optional<RayInterval> got = intersectLine(prim, o, d);
+      if (want) {
+        ++hits;
+        ASSERT_TRUE(got) << "corners " << corners << " case " << k;
+        // The oracle's resolution is 6e-4 before bisection; bisection makes it exact, so the
+        // tolerance is float rounding at unit scale.
+        EXPECT_NEAR(got->enter, e0, 2e-4f) << "corners " << corners << " case " << k;
+        EXPECT_NEAR(got->exit, e1, 2e-4f) << "corners " << corners << " case " << k;
+      } else if (minD > 1e-3f) {
+        EXPECT_FALSE(got) << "corners " << corners << " case " << k;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(hits, 200);
+  EXPECT_EQ(checked, 900);
+}
+
+TEST(RaycastPrimitive, RaysAimedAtPrimitivesMatchOracle) {
+  // Rays aimed at a point of the primitive, so nearly all hit (the random test above misses
+  // often); every reduction of wedges and cones shows up among these.
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  int reducedWedges = 0, planeless = 0;
+  for (int corners = 2; corners <= 3; ++corners) {
+    for (int k = 0; k < 400; ++k) {
+      Primitive prim = randomPrimitive(rng, corners);
+      if (corners == 3 && prim.kind != PrimitiveKind::Wedge) ++reducedWedges;
+      if (prim.kind == PrimitiveKind::Wedge && !prim.hasTangentPlanes) ++planeless;
+      glm::vec3 target = prim.corners[0].center + 0.3f * glm::vec3(u(rng), u(rng), u(rng));
+      glm::vec3 o = target + 3.0f * glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+      glm::vec3 d = glm::normalize(target - o);
+      float e0, e1, minD;
+      bool want = oracleInterval(prim, o, d, 6.0f, e0, e1, minD);
+      std::optional<RayInterval> got = intersectLine(prim, o, d);
+      ASSERT_EQ(bool(got), want || minD < -1e-4f) << corners << " " << k << " minD " << minD;
+      if (!want) continue;
+      EXPECT_NEAR(got->enter, e0, 2e-4f) << corners << " " << k;
+      EXPECT_NEAR(got->exit, e1, 2e-4f) << corners << " " << k;
+    }
+  }
+  EXPECT_GT(reducedWedges, 0);
+}
+
+TEST(RaycastPrimitive, StartsInsideReportsExit) {
+  Primitive s = makeSphere({{0, 0, 0}, 1.0f});
+  auto h = raycast(s, {{0.2f, 0, 0}, {1, 0, 0}});
+  ASSERT_TRUE(h);
+  EXPECT_TRUE(h->exit);
+  EXPECT_NEAR(h->distance, 0.8f, 1e-6f);
+  EXPECT_NEAR(h->normal.x, 1.0f, 1e-6f);
+}
+
+TEST(RaycastPrimitive, GrazingCapHitsJustInsideAndMissesJustOutside) {
+  // The cap of sphere 0 (radius 1 at the origin) of a cone toward +x: rays along +y at x = -0.5
+  // graze the cap at height sqrt(1 - 0.25) from the axis (in z).
+  Primitive cone = makeRoundCone({{0, 0, 0}, 1.0f}, {{4, 0, 0}, 0.5f});
+  const float zc = std::sqrt(1.0f - 0.25f);
+  auto in = raycast(cone, {{-0.5f, -5, zc * (1 - 1e-4f)}, {0, 1, 0}});
+  auto out = raycast(cone, {{-0.5f, -5, zc * (1 + 1e-4f)}, {0, 1, 0}});
+  ASSERT_TRUE(in);
+  EXPECT_NEAR(in->distance, 5.0f, 0.02f);
+  EXPECT_FALSE(out);
+}
+
+TEST(RaycastPrimitive, ParallelToConeSideMatchesOracle) {
+  // Rays parallel to a generator of the lateral cone (the quadratic's leading term vanishes),
+  // at offsets either side of the surface.
+  const float r0 = 1.0f, r1 = 0.5f, L = 4.0f;
+  Primitive cone = makeRoundCone({{0, 0, 0}, r0}, {{L, 0, 0}, r1});
+  const float s = (r1 - r0) / L, c = std::sqrt(1 - s * s);
+  glm::vec3 n(-s, c, 0.0f);     // lateral normal in the xy plane
+  glm::vec3 along(c, s, 0.0f);  // generator direction (perpendicular to n)
+  for (float off : {-0.3f, -0.01f, 0.01f, 0.3f}) {
+    glm::vec3 base = r0 * n + off * n;  // on (or off) the tangent point of sphere 0
+    glm::vec3 o = base - 3.0f * along;
+    float e0, e1, minD;
+    bool want = oracleInterval(cone, o, along, 8.0f, e0, e1, minD);
+    auto got = intersectLine(cone, o, along);
+    ASSERT_EQ(bool(got), want) << off;
+    if (want) {
+      EXPECT_NEAR(got->enter, e0, 2e-4f) << off;
+      EXPECT_NEAR(got->exit, e1, 2e-4f) << off;
+    }
+  }
+}
+
+TEST(RaycastPrimitive, AlongTheAxisHitsTheCap) {
+  Primitive cone = makeRoundCone({{0, 0, 0}, 1.0f}, {{4, 0, 0}, 0.5f});
+  auto h = raycast(cone, {{-10, 0, 0}, {1, 0, 0}});
+  ASSERT_TRUE(h);
+  EXPECT_NEAR(h->distance, 9.0f, 1e-5f);
+  EXPECT_NEAR(h->normal.x, -1.0f, 1e-5f);
+  auto back = raycast(cone, {{10, 0, 0}, {-1, 0, 0}});
+  ASSERT_TRUE(back);
+  EXPECT_NEAR(back->distance, 5.5f, 1e-5f);
+}
+
+TEST(RaycastPrimitive, WedgeFaceHitAndNormal) {
+  Primitive w = makeWedge({{0, 0, 0}, 0.5f}, {{2, 0, 0}, 0.5f}, {{0, 2, 0}, 0.5f});
+  ASSERT_EQ(w.kind, PrimitiveKind::Wedge);
+  auto h = raycast(w, {{0.5f, 0.5f, 5}, {0, 0, -2}});
+  ASSERT_TRUE(h);
+  EXPECT_NEAR(h->distance, 4.5f, 1e-5f);
+  EXPECT_NEAR(h->normal.z, 1.0f, 1e-5f);
+  auto below = raycast(w, {{0.5f, 0.5f, -5}, {0, 0, 1}});
+  ASSERT_TRUE(below);
+  EXPECT_NEAR(below->distance, 4.5f, 1e-5f);
+  EXPECT_NEAR(below->normal.z, -1.0f, 1e-5f);
+}
+
+TEST(RaycastPrimitive, TinyRadiusCone) {
+  Primitive cone = makeRoundCone({{0, 0, 0}, 1e-4f}, {{1, 0, 0}, 2e-4f});
+  auto h = raycast(cone, {{0.5f, 0, 1}, {0, 0, -1}});
+  ASSERT_TRUE(h);
+  EXPECT_NEAR(h->distance, 1.0f - 1.5e-4f, 2e-6f);
+  EXPECT_FALSE(raycast(cone, {{0.5f, 1e-3f, 1}, {0, 0, -1}}));
+}
+
+TEST(RaycastPrimitive, ZeroRadiusSphereIsAPoint) {
+  Primitive p = makeSphere({{0, 0, 0}, 0.0f});
+  auto h = raycast(p, {{0, 0, 3}, {0, 0, -1}});
+  ASSERT_TRUE(h);  // exactly through the point: a touch
+  EXPECT_NEAR(h->distance, 3.0f, 1e-6f);
+  EXPECT_FALSE(raycast(p, {{1e-3f, 0, 3}, {0, 0, -1}}));
+}
+
+// ---- shapes ------------------------------------------------------------------------------------
+
+// Sphere tracing oracle on the exact signed distance: from outside, steps of sd never cross the
+// boundary; from inside, steps of -sd never cross it either. Returns the crossing parameter or
+// infinity; @p minDistance is the smallest distance seen (outside rays).
+float sphereTrace(const Shape& shape, glm::vec3 o, glm::vec3 d, float maxT, bool& inside,
+                  float& minDistance) {
+  float t = 0.0f;
+  float sd = shape.signedDistance(o);
+  inside = sd < 0.0f;
+  minDistance = sd;
+  for (int k = 0; k < 200000 && t <= maxT; ++k) {
+    float v = shape.signedDistance(o + t * d);
+    minDistance = std::min(minDistance, v);
+    if (!inside && v < 1e-6f) return t;
+    if (inside && v > -1e-6f) return t;
+    t += std::max(std::abs(v), 1e-6f);
+  }
+  return INFINITY;
+}
+
+TEST(RaycastShape, FirstHitMatchesSphereTracingOracle) {
+  int hits = 0, insides = 0, misses = 0;
+  for (uint32_t seed = 1; seed <= 6; ++seed) {
+    Shape shape(randomMesh(seed));
+    std::mt19937 rng(100 + seed);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    for (int k = 0; k < 300; ++k) {
+      glm::vec3 o = k % 4 == 0 ? shape.mesh().spheres[k % shape.mesh().spheres.size()].center
+                               : 2.5f * glm::vec3(u(rng), u(rng), u(rng));
+      glm::vec3 target = 0.8f * glm::vec3(u(rng), u(rng), u(rng));
+      glm::vec3 d = target - o;
+      if (glm::length(d) < 1e-3f) d = {0, 0, 1};
+      d = glm::normalize(d);
+      // Origins on the boundary (zero-radius corners) may go either way: not this test's subject.
+      if (std::abs(shape.signedDistance(o)) < 1e-3f) continue;
+      bool inside;
+      float minD;
+      float want = sphereTrace(shape, o, d, 10.0f, inside, minD);
+      auto got = raycast(shape, {o, d, 10.0f});
+      if (std::isfinite(want)) {
+        ASSERT_TRUE(got) << seed << " " << k;
+        EXPECT_NEAR(got->distance, want, 2e-4f) << seed << " " << k;
+        EXPECT_EQ(got->exit, inside) << seed << " " << k;
+        EXPECT_NEAR(shape.signedDistance(got->point), 0.0f, 1e-4f);
+        // The normal is the solid's: it points out of the primitive hit, against the ray on
+        // entry and along it on exit.
+        EXPECT_NEAR(glm::length(got->normal), 1.0f, 1e-5f);
+        EXPECT_TRUE(inside ? glm::dot(got->normal, d) >= -1e-3f
+                           : glm::dot(got->normal, d) <= 1e-3f);
+        ++hits;
+        insides += inside;
+      } else if (minD > 1e-3f) {
+        EXPECT_FALSE(got) << seed << " " << k;
+        ++misses;
+      }
+      // Occlusion agrees with the first hit (inside counts as occluded).
+      if (std::isfinite(want) || minD > 1e-3f) {
+        EXPECT_EQ(raycastAny(shape, {o, d, 10.0f}), std::isfinite(want) || inside);
+      }
+    }
+  }
+  EXPECT_GT(hits, 800);
+  EXPECT_GT(insides, 100);
+  EXPECT_GT(misses, 50);
+}
+
+TEST(RaycastShape, AllHitsAlternateAndMatchMarching) {
+  for (uint32_t seed = 11; seed <= 13; ++seed) {
+    Shape shape(randomMesh(seed));
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    for (int k = 0; k < 100; ++k) {
+      glm::vec3 o = 3.0f * glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+      glm::vec3 d = glm::normalize(0.5f * glm::vec3(u(rng), u(rng), u(rng)) - o);
+      std::vector<RayHit> all;
+      raycastAll(shape, {o, d, 8.0f}, all);
+      ASSERT_EQ(all.size() % 2, 0u);  // origin outside, end outside: pairs
+      for (size_t i = 0; i < all.size(); ++i) {
+        EXPECT_EQ(all[i].exit, i % 2 == 1);
+        if (i) {
+          EXPECT_LE(all[i - 1].distance, all[i].distance);
+        }
+        // Just past an entry the ray is inside; just past an exit it is outside (unless the
+        // next stretch starts right there).
+        float sd = shape.signedDistance(o + (all[i].distance + 1e-3f) * d);
+        if (!all[i].exit) {
+          EXPECT_LT(sd, 1e-3f);
+        }
+      }
+      auto first = raycast(shape, {o, d, 8.0f});
+      ASSERT_EQ(bool(first), !all.empty());
+      if (first) {
+        EXPECT_EQ(first->distance, all[0].distance);
+      }
+      // Midpoints between consecutive crossings: inside between entry and exit, else outside.
+      for (size_t i = 0; i + 1 < all.size(); ++i) {
+        float mid = 0.5f * (all[i].distance + all[i + 1].distance);
+        if (all[i + 1].distance - all[i].distance < 1e-3f) continue;
+        float sd = shape.signedDistance(o + mid * d);
+        if (all[i].exit) {
+          EXPECT_GT(sd, 0.0f);
+        } else {
+          EXPECT_LT(sd, 0.0f);
+        }
+      }
+    }
+  }
+}
+
+SphereMesh twoConeChain() {
+  SphereMesh m;
+  m.spheres = {{{0, 0, 0}, 0.5f}, {{2, 0, 0}, 0.5f}, {{4, 0, 0}, 0.5f}};
+  m.segments = {{0, 1}, {1, 2}};
+  return m;
+}
+
+TEST(RaycastShape, ThroughTheSeamBetweenTwoPrimitives) {
+  Shape shape(twoConeChain());
+  // Straight down through the shared sphere's centre, the seam of the two cones.
+  auto h = raycast(shape, {{2, 0, 3}, {0, 0, -1}});
+  ASSERT_TRUE(h);
+  EXPECT_NEAR(h->distance, 2.5f, 1e-5f);
+  EXPECT_NEAR(h->normal.z, 1.0f, 1e-5f);
+  // Along the axis: one stretch of solid, so two crossings, not four.
+  std::vector<RayHit> all;
+  raycastAll(shape, {{-2, 0, 0}, {1, 0, 0}}, all);
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_NEAR(all[0].distance, 1.5f, 1e-5f);
+  EXPECT_NEAR(all[1].distance, 6.5f, 1e-5f);
+}
+
+TEST(RaycastShape, StartsInsideOverlappingPrimitivesReportsUnionExit) {
+  Shape shape(twoConeChain());
+  auto h = raycast(shape, {{0.1f, 0, 0}, {1, 0, 0}});
+  ASSERT_TRUE(h);
+  EXPECT_TRUE(h->exit);
+  EXPECT_NEAR(h->distance, 4.4f, 1e-5f);
+  EXPECT_NEAR(h->normal.x, 1.0f, 1e-5f);
+  // The exit beyond maxDistance: no hit, but occluded.
+  EXPECT_FALSE(raycast(shape, {{0.1f, 0, 0}, {1, 0, 0}, 2.0f}));
+  EXPECT_TRUE(raycastAny(shape, {{0.1f, 0, 0}, {1, 0, 0}, 2.0f}));
+}
+
+TEST(RaycastShape, ZeroLengthAndDegenerateRays) {
+  Shape shape(twoConeChain());
+  EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, 0}}));                // zero direction
+  EXPECT_FALSE(raycastAny(shape, {{2, 0, 0}, {0, 0, 0}}));             // even from inside
+  EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, -1}, 0.0f}));         // zero length, outside
+  EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, -1}, 2.4f}));         // short of the surface
+  EXPECT_TRUE(raycast(shape, {{2, 0, 3}, {0, 0, -1}, 2.5f + 1e-5f}));  // just reaching it
+  EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, NAN}}));              // NaN direction
+  EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, -1}, -1.0f}));        // negative length
+}
+
+TEST(RaycastShape, ReversedRayMisses) {
+  Shape shape(twoConeChain());
+  EXPECT_TRUE(raycast(shape, {{2, 0, 3}, {0, 0, -1}}));
+  EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, 1}}));
+}
+
+TEST(RaycastShape, FarOriginStaysAccurate) {
+  Shape shape(twoConeChain());
+  auto h = raycast(shape, {{2, 0, 1e4f}, {0, 0, -1}});
+  ASSERT_TRUE(h);
+  EXPECT_NEAR(h->distance, 1e4f - 0.5f, 2e-3f);
+  EXPECT_NEAR(h->point.z, 0.5f, 2e-3f);
+}
+
+TEST(RaycastShape, BatchMatchesSingle) {
+  Shape shape(randomMesh(21));
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<Ray> rays;
+  for (int k = 0; k < 500; ++k) {
+    glm::vec3 o = 2.5f * glm::vec3(u(rng), u(rng), u(rng));
+    rays.push_back({o, 0.5f * glm::vec3(u(rng), u(rng), u(rng)) - o, 6.0f});
+  }
+  std::vector<RayHit> hits(rays.size());
+  std::vector<uint8_t> occ(rays.size());
+  raycast(shape, rays, hits);
+  raycastAny(shape, rays, occ);
+  for (size_t i = 0; i < rays.size(); ++i) {
+    auto h = raycast(shape, rays[i]);
+    ASSERT_EQ(hits[i].hit(), bool(h));
+    if (h) {
+      EXPECT_EQ(hits[i].distance, h->distance);
+      EXPECT_EQ(hits[i].primitive, h->primitive);
+    }
+    EXPECT_EQ(occ[i] != 0, raycastAny(shape, rays[i]));
+  }
+}
+
+}  // namespace
+}  // namespace spheremesh
