@@ -12,8 +12,6 @@
 #include <glm/geometric.hpp>
 
 #include "optimize_internal.h"
-#include "spheremesh/sampling.h"
-#include "spheremesh/shape.h"
 
 namespace spheremesh::detail {
 namespace {
@@ -62,8 +60,8 @@ struct Score {
 };
 
 double nearestAll(const std::vector<ElemGeom>& geoms, const dvec3& p, uint32_t* which,
-                  const std::vector<char>* skip = nullptr) {
-  double best = INFINITY;
+                  const std::vector<char>* skip = nullptr, double bound = INFINITY) {
+  double best = bound;
   uint32_t arg = UINT32_MAX;
   for (uint32_t e = 0; e < geoms.size(); ++e) {
     if (skip && (*skip)[e]) continue;
@@ -100,34 +98,6 @@ Score currentScore(const State& s) {
   return sc;
 }
 
-// Boundary points of a set of elements alone (runtime sampling on a shape of just them).
-std::vector<dvec3> sampleElems(const std::vector<glm::dvec4>& spheres,
-                               const std::vector<Elem>& elems, size_t count, uint64_t seed) {
-  std::vector<uint32_t> index(spheres.size(), UINT32_MAX);
-  SphereMesh m;
-  auto idx = [&](uint32_t v) {
-    if (index[v] == UINT32_MAX) {
-      index[v] = uint32_t(m.spheres.size());
-      m.spheres.push_back({glm::vec3(spheres[v]), float(std::max(0.0, spheres[v].w))});
-    }
-    return index[v];
-  };
-  for (const Elem& e : elems) {
-    if (e.n == 1) idx(e.v[0]);
-    if (e.n == 2) m.segments.push_back({idx(e.v[0]), idx(e.v[1])});
-    if (e.n == 3) m.triangles.push_back({idx(e.v[0]), idx(e.v[1]), idx(e.v[2])});
-  }
-  std::vector<dvec3> out;
-  if (m.spheres.empty()) return out;
-  const Shape shape(m);
-  BoundarySampleSettings bs;
-  bs.count = count;
-  bs.seed = seed;
-  bs.maxCandidatesPerPoint = 20;
-  for (const SurfacePoint& p : sampleBoundary(shape, bs).points) out.push_back(dvec3(p.position));
-  return out;
-}
-
 // A move: the elements in `removed` go, `added` (over `spheres`, which may differ from the
 // state's spheres only at spheres no kept element uses) come in.
 struct Move {
@@ -140,15 +110,24 @@ Score evaluate(const Target& target, const State& s, const Move& mv, size_t newS
                uint64_t seed) {
   std::vector<ElemGeom> added;
   for (const Elem& e : mv.added) added.push_back(makeGeom(mv.spheres, e));
+  // One sphere around every added element: most points are farther from it than from the
+  // solid, and skip the added elements at once.
+  dvec3 lo(INFINITY), hi(-INFINITY);
+  for (const ElemGeom& g : added) lo = glm::min(lo, g.bc - g.br), hi = glm::max(hi, g.bc + g.br);
+  const dvec3 allC = 0.5 * (lo + hi);
+  double allR = 0.0;
+  for (const ElemGeom& g : added) allR = std::max(allR, glm::length(g.bc - allC) + g.br);
   Score sc;
   for (size_t i = 0; i < target.points.size(); ++i) {
     const dvec3& p = target.points[i];
-    double d = s.pointD[i];
-    if (mv.removed[s.pointElem[i]]) d = nearestAll(s.geoms, p, nullptr, &mv.removed);
-    for (const ElemGeom& g : added) {
-      if (glm::length(p - g.bc) - g.br >= d) continue;
-      d = std::min(d, elemDistance(g, p));
-    }
+    const bool lost = mv.removed[s.pointElem[i]];
+    double d = lost ? INFINITY : s.pointD[i];
+    if (!added.empty() && glm::length(p - allC) - allR < d)
+      for (const ElemGeom& g : added) {
+        if (glm::length(p - g.bc) - g.br >= d) continue;
+        d = std::min(d, elemDistance(g, p));
+      }
+    if (lost) d = std::min(d, nearestAll(s.geoms, p, nullptr, &mv.removed, d));
     sc.addA(d);
   }
   const double tol = 1e-5 * target.diagonal;
@@ -165,16 +144,13 @@ Score evaluate(const Target& target, const State& s, const Move& mv, size_t newS
     if (!hidden) sc.addB(s.bD[i]);
   }
   if (!mv.added.empty()) {
-    for (const dvec3& p : sampleElems(mv.spheres, mv.added, newSamples, seed)) {
-      bool hidden = false;
-      for (uint32_t e = 0; e < s.geoms.size() && !hidden; ++e) {
-        if (mv.removed[e]) continue;
-        const ElemGeom& g = s.geoms[e];
-        if (glm::length(p - g.bc) - g.br >= -tol) continue;
-        hidden = elemDistance(g, p) < -tol;
-      }
-      if (!hidden) sc.addB(target.distance.distance(glm::vec3(p)));
-    }
+    // The new elements' boundary, minus what the kept elements hold.
+    std::vector<ElemGeom> kept;
+    kept.reserve(s.geoms.size());
+    for (size_t e = 0; e < s.geoms.size(); ++e)
+      if (!mv.removed[e]) kept.push_back(s.geoms[e]);
+    for (const BoundarySample& b : sampleParts(added, kept, newSamples, seed, tol))
+      sc.addB(target.distance.distance(glm::vec3(boundaryPosition(added, b))));
   }
   return sc;
 }
@@ -234,23 +210,40 @@ void collapseMeasured(const Target& target, Model& model, const SearchOptions& o
       if (std::max(now.maxA, now.maxB) > options.maxHausdorff) break;
       if (snapshots) snapshots->push_back(s.model);
     }
-    const bool rushed = msSince(t0) > options.timeBudgetMs;
+    // With a budget that ran out, the steps get cheaper (midpoint merges, no refit); off by
+    // default, since a wall-clock test would make the result depend on the machine's load.
+    const bool rushed = options.timeBudgetMs > 0.0 && msSince(t0) > options.timeBudgetMs;
+    const size_t samples = size_t(options.newBoundarySamples);
+    // Every pair with the midpoint merge, then the best few with each end sphere kept.
+    std::vector<std::pair<double, size_t>> ranked;
+    const auto pairs = candidatePairs(s.model);
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      const auto [i, j] = pairs[k];
+      const glm::dvec4 merged = 0.5 * (s.model.spheres[i] + s.model.spheres[j]);
+      ranked.push_back(
+          {evaluate(target, s, collapseMove(s, i, j, merged), samples, target.seed + step).value(),
+           k});
+    }
+    std::sort(ranked.begin(), ranked.end());
     double bestValue = INFINITY;
-    Model best;
-    for (const auto& [i, j] : candidatePairs(s.model)) {
-      const glm::dvec4 a = s.model.spheres[i], b = s.model.spheres[j];
-      const glm::dvec4 variants[3] = {a, b, 0.5 * (a + b)};
-      for (int v = 0; v < (rushed ? 1 : 3); ++v) {
-        const glm::dvec4 merged = rushed ? 0.5 * (a + b) : variants[v];
-        const Move mv = collapseMove(s, i, j, merged);
+    uint32_t bi = 0, bj = 0;
+    glm::dvec4 bestMerged(0.0);
+    for (size_t r = 0; r < ranked.size(); ++r) {
+      const auto [i, j] = pairs[ranked[r].second];
+      if (ranked[r].first < bestValue) {
+        bestValue = ranked[r].first;
+        bi = i, bj = j;
+        bestMerged = 0.5 * (s.model.spheres[i] + s.model.spheres[j]);
+      }
+      if (rushed || r >= size_t(options.refinePairs)) continue;
+      for (const glm::dvec4& merged : {s.model.spheres[i], s.model.spheres[j]}) {
         const double value =
-            evaluate(target, s, mv, size_t(options.newBoundarySamples), target.seed + step).value();
-        if (value < bestValue) {
-          bestValue = value;
-          best = collapseModel(s.model, i, j, merged);
-        }
+            evaluate(target, s, collapseMove(s, i, j, merged), samples, target.seed + step).value();
+        if (value < bestValue) bestValue = value, bi = i, bj = j, bestMerged = merged;
       }
     }
+    Model best;
+    if (std::isfinite(bestValue)) best = collapseModel(s.model, bi, bj, bestMerged);
     if (!std::isfinite(bestValue)) break;
     model = canonicalModel(best);
     if (!rushed) fitModel(target, model, options.stepFit);
@@ -260,7 +253,8 @@ void collapseMeasured(const Target& target, Model& model, const SearchOptions& o
 int improveConnectivity(const Target& target, Model& model, const SearchOptions& options) {
   const auto t0 = Clock::now();
   int accepted = 0;
-  for (int round = 0; round < 4 && msSince(t0) < options.timeBudgetMs; ++round) {
+  for (int round = 0; round < options.moveRounds; ++round) {
+    if (options.timeBudgetMs > 0.0 && msSince(t0) > options.timeBudgetMs) break;
     State s = makeState(target, model, target.seed + 977 + round);
     const double now = currentScore(s).value();
     double bestValue = now;

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "optimize_internal.h"
 
@@ -17,6 +19,12 @@ using Clock = std::chrono::steady_clock;
 
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// SPHEREMESH_OPTIMIZE_TRACE=1 prints phase timings to stderr (for tuning).
+void trace(const char* what, Clock::time_point t0) {
+  static const bool on = std::getenv("SPHEREMESH_OPTIMIZE_TRACE") != nullptr;
+  if (on) std::fprintf(stderr, "optimize: %-24s %9.1f ms\n", what, msSince(t0));
 }
 
 double worst(const AssessmentResult& r) {
@@ -138,11 +146,16 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
       m = detail::toModel(result.build.mesh);
     }
     rep.startSpheres = m.spheres.size();
+    trace("sqem builds and checks", t0);
     detail::collapseMeasured(target, m, so, nullptr);
+    trace("measured collapse", t0);
     rep.collapses = rep.startSpheres - m.spheres.size();
-    so.timeBudgetMs = std::max(0.0, settings.timeBudgetMs * 0.85 - msSince(t0));
+    if (settings.timeBudgetMs > 0.0)
+      so.timeBudgetMs = std::max(1.0, settings.timeBudgetMs * 0.85 - msSince(t0));
     rep.connectivityMoves = size_t(detail::improveConnectivity(target, m, so));
+    trace("element moves", t0);
     detail::fitModel(target, m, finalFit());
+    trace("final fit", t0);
     const SphereMesh out = detail::toSphereMesh(m);
     const AssessmentResult q = measure(mesh, out, settings.checkSamples, settings.seed);
     if (worst(q) < worst(sqem)) {

@@ -13,7 +13,6 @@
 
 #include "optimize_internal.h"
 #include "spheremesh/sampling.h"
-#include "spheremesh/shape.h"
 
 namespace spheremesh::detail {
 namespace {
@@ -27,29 +26,38 @@ dvec3 perpendicular(dvec3 u) {
   return glm::normalize(glm::cross(u, other));
 }
 
-// Round cone between corners a and b of g (indices into g.c); the weights land on a and b.
-ElemHit coneHit(const ElemGeom& g, int a, int b, const dvec3& p) {
+// Round cone of edge `k` (corners a, b) of g; the weights land on a and b.
+ElemHit coneHit(const ElemGeom& g, int k, int a, int b, const dvec3& p) {
   ElemHit h;
   h.w = {0.0, 0.0, 0.0};
-  const dvec3 c0 = g.c[a], d = g.c[b] - c0;
-  const double r0 = g.r[a], dr = g.r[b] - r0, L = glm::length(d);
-  double t;
-  if (std::abs(dr) >= L) {
-    t = dr >= 0.0 ? 1.0 : 0.0;  // one end sphere holds the other: the primitive is that sphere
-  } else {
-    const dvec3 u = d / L, q = p - c0;
-    const double x = glm::dot(q, u), y = glm::length(q - x * u);
-    t = std::clamp((x + y * dr / std::sqrt((L - dr) * (L + dr))) / L, 0.0, 1.0);
+  const double L = g.length[k];
+  if (L == 0.0) {
+    // One end sphere holds the other: the primitive is that sphere.
+    const int e = g.big[k];
+    const dvec3 diff = p - g.c[e];
+    const double len = glm::length(diff);
+    h.n = len > 0.0 ? diff / len : dvec3(0, 0, 1);
+    h.d = len - g.r[e];
+    h.w[e] = 1.0;
+    return h;
   }
-  const dvec3 c = c0 + t * d;
-  const dvec3 diff = p - c;
+  const dvec3 q = p - g.c[a];
+  const dvec3& u = g.axis[k];
+  const double x = glm::dot(q, u);
+  const dvec3 radial = q - x * u;
+  const double y = glm::length(radial);
+  const double t = std::clamp((x + y * g.slope[k]) / L, 0.0, 1.0);
+  const double dr = g.r[b] - g.r[a];
+  const dvec3 diff = q - (t * L) * u;
   const double len = glm::length(diff);
-  h.n = len > 0.0 ? diff / len : (L > 0.0 ? perpendicular(d / L) : dvec3(0, 0, 1));
-  h.d = len - (r0 + t * dr);
+  h.n = len > 0.0 ? diff / len : perpendicular(u);
+  h.d = len - (g.r[a] + t * dr);
   h.w[a] = 1.0 - t;
   h.w[b] = t;
   return h;
 }
+
+constexpr int kEnds[3][2] = {{0, 1}, {1, 2}, {2, 0}};
 
 }  // namespace
 
@@ -156,6 +164,18 @@ ElemGeom makeGeom(const std::vector<glm::dvec4>& spheres, const Elem& e) {
   for (int k = 0; k < e.n; ++k) mean += g.c[k];
   g.bc = mean / double(e.n);
   for (int k = 0; k < e.n; ++k) g.br = std::max(g.br, glm::length(g.c[k] - g.bc) + g.r[k]);
+  for (int k = 0; k < (e.n == 3 ? 3 : e.n == 2 ? 1 : 0); ++k) {
+    const int a = kEnds[k][0], b = kEnds[k][1];
+    const dvec3 d = g.c[b] - g.c[a];
+    const double L = glm::length(d), dr = g.r[b] - g.r[a];
+    if (std::abs(dr) >= L) {
+      g.big[k] = dr >= 0.0 ? b : a;
+      continue;
+    }
+    g.length[k] = L;
+    g.axis[k] = d / L;
+    g.slope[k] = dr / std::sqrt((L - dr) * (L + dr));
+  }
   if (e.n == 3) {
     const dvec3 e1 = g.c[1] - g.c[0], e2 = g.c[2] - g.c[0];
     const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
@@ -189,7 +209,7 @@ ElemHit closestOnElem(const ElemGeom& g, const dvec3& p) {
     h.d = len - g.r[0];
     return h;
   }
-  if (g.n == 2) return coneHit(g, 0, 1, p);
+  if (g.n == 2) return coneHit(g, 0, 0, 1, p);
   bool use[3] = {true, true, true};
   if (g.plane) {
     // Oblique projection along n+ (above the centre plane) or n- (below) onto the plane.
@@ -211,10 +231,9 @@ ElemHit closestOnElem(const ElemGeom& g, const dvec3& p) {
   }
   ElemHit best;
   best.d = INFINITY;
-  const int ends[3][2] = {{0, 1}, {1, 2}, {2, 0}};
   for (int k = 0; k < 3; ++k) {
     if (!use[k]) continue;
-    const ElemHit h = coneHit(g, ends[k][0], ends[k][1], p);
+    const ElemHit h = coneHit(g, k, kEnds[k][0], kEnds[k][1], p);
     if (h.d < best.d) best = h;
   }
   return best;
@@ -247,31 +266,108 @@ Target makeTarget(const TriangleMesh& mesh, size_t samples, size_t boundarySampl
   return t;
 }
 
-std::vector<BoundarySample> sampleModelBoundary(const Model& model, size_t count, uint64_t seed) {
+std::vector<BoundarySample> sampleParts(const std::vector<ElemGeom>& geoms,
+                                        const std::vector<ElemGeom>& others, size_t count,
+                                        uint64_t seed, double tolerance) {
+  // The boundary of the union is covered by the surfaces of its parts: the distinct corner
+  // spheres, the lateral surfaces of the distinct edge cones and the tangent triangles of the
+  // wedges (the decomposition of the runtime's sampleBoundary, done here on the optimiser's
+  // double-precision elements so that each sample keeps its element, weights and normal).
+  struct Part {
+    uint32_t elem;
+    uint8_t kind;  // 0 corner sphere, 1 edge cone, 2 tangent triangle n+, 3 tangent triangle n-
+    uint8_t k;
+    double area;
+  };
+  std::vector<Part> parts;
+  std::vector<uint32_t> seenSpheres;
+  std::vector<std::pair<uint32_t, uint32_t>> seenEdges;
+  const int ends[3][2] = {{0, 1}, {1, 2}, {2, 0}};
+  for (uint32_t e = 0; e < geoms.size(); ++e) {
+    const ElemGeom& g = geoms[e];
+    for (uint8_t k = 0; k < g.n; ++k) {
+      if (std::find(seenSpheres.begin(), seenSpheres.end(), g.v[k]) != seenSpheres.end()) continue;
+      seenSpheres.push_back(g.v[k]);
+      if (g.r[k] > 0.0) parts.push_back({e, 0, k, 4.0 * M_PI * g.r[k] * g.r[k]});
+    }
+    for (uint8_t k = 0; k < (g.n == 3 ? 3 : g.n == 2 ? 1 : 0); ++k) {
+      const int a = ends[k][0], b = ends[k][1];
+      const std::pair<uint32_t, uint32_t> edge = std::minmax(g.v[a], g.v[b]);
+      if (std::find(seenEdges.begin(), seenEdges.end(), edge) != seenEdges.end()) continue;
+      seenEdges.push_back(edge);
+      if (g.length[k] == 0.0) continue;
+      const double c = (g.r[b] - g.r[a]) / g.length[k], sn = std::sqrt(std::max(0.0, 1 - c * c));
+      parts.push_back({e, 1, k, M_PI * (g.r[a] + g.r[b]) * sn * g.length[k] * sn});
+    }
+    if (g.plane)
+      for (uint8_t side = 0; side < 2; ++side) {
+        const dvec3& n = side == 0 ? g.nPlus : g.nMinus;
+        const dvec3 p0 = g.c[0] + g.r[0] * n, p1 = g.c[1] + g.r[1] * n, p2 = g.c[2] + g.r[2] * n;
+        parts.push_back({e, uint8_t(2 + side), 0, 0.5 * glm::length(glm::cross(p1 - p0, p2 - p0))});
+      }
+  }
   std::vector<BoundarySample> out;
-  // The model is canonical (canonicalModel()), so element i is the shape's primitive i.
-  const SphereMesh mesh = toSphereMesh(model);
-  if (mesh.spheres.empty()) return out;
-  const Shape shape(mesh);
-  BoundarySampleSettings bs;
-  bs.count = count;
-  bs.seed = seed;
-  bs.maxCandidatesPerPoint = 50;
-  const BoundarySamples samples = sampleBoundary(shape, bs);
-  std::vector<ElemGeom> geoms;
-  geoms.reserve(model.elems.size());
-  for (const Elem& e : model.elems) geoms.push_back(makeGeom(model.spheres, e));
-  out.reserve(samples.points.size());
-  for (const SurfacePoint& sp : samples.points) {
-    if (sp.element >= geoms.size()) continue;
+  double total = 0.0;
+  std::vector<double> cumulative;
+  for (const Part& p : parts) cumulative.push_back(total += p.area);
+  if (!(total > 0.0)) return out;
+  Rng rng(seed);
+  auto hidden = [&](const dvec3& x, const std::vector<ElemGeom>& set) {
+    for (const ElemGeom& g : set) {
+      if (glm::length(x - g.bc) - g.br >= -tolerance) continue;
+      if (elemDistance(g, x) < -tolerance) return true;
+    }
+    return false;
+  };
+  for (size_t tries = 0; tries < 20 * count && out.size() < count; ++tries) {
+    const double pick = rng.uniform() * total;
+    const size_t i = std::min(
+        parts.size() - 1,
+        size_t(std::upper_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin()));
+    const Part& part = parts[i];
+    const ElemGeom& g = geoms[part.elem];
     BoundarySample b;
-    b.elem = sp.element;
-    const ElemHit h = closestOnElem(geoms[b.elem], dvec3(sp.position));
-    b.w = h.w;
-    b.n = h.n;
+    b.elem = part.elem;
+    b.w = {0.0, 0.0, 0.0};
+    if (part.kind == 0) {
+      const double z = 2.0 * rng.uniform() - 1.0, phi = 2.0 * M_PI * rng.uniform();
+      const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+      b.w[part.k] = 1.0;
+      b.n = dvec3(rho * std::cos(phi), rho * std::sin(phi), z);
+    } else if (part.kind == 1) {
+      const int a = ends[part.k][0], bb = ends[part.k][1];
+      const double r0 = g.r[a], r1 = g.r[bb], u = rng.uniform();
+      // Density proportional to the radius of the tangent circle, r(t), by inverse CDF.
+      double t = u;
+      if (std::abs(r1 - r0) > 1e-12 * (r0 + r1))
+        t = (std::sqrt(r0 * r0 + u * (r1 * r1 - r0 * r0)) - r0) / (r1 - r0);
+      const double c = (r1 - r0) / g.length[part.k], sn = std::sqrt(std::max(0.0, 1 - c * c));
+      const dvec3 axis = g.axis[part.k], e1 = perpendicular(axis), e2 = glm::cross(axis, e1);
+      const double phi = 2.0 * M_PI * rng.uniform();
+      b.w[a] = 1.0 - t;
+      b.w[bb] = t;
+      b.n = -c * axis + sn * (std::cos(phi) * e1 + std::sin(phi) * e2);
+    } else {
+      double u = rng.uniform(), v = rng.uniform();
+      if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
+      b.w = {1.0 - u - v, u, v};
+      b.n = part.kind == 2 ? g.nPlus : g.nMinus;
+    }
+    const dvec3 x = boundaryPosition(geoms, b);
+    if (hidden(x, geoms) || hidden(x, others)) continue;
     out.push_back(b);
   }
   return out;
+}
+
+std::vector<BoundarySample> sampleModelBoundary(const Model& model, size_t count, uint64_t seed) {
+  std::vector<ElemGeom> geoms;
+  geoms.reserve(model.elems.size());
+  for (const Elem& e : model.elems) geoms.push_back(makeGeom(model.spheres, e));
+  dvec3 lo(INFINITY), hi(-INFINITY);
+  for (const ElemGeom& g : geoms) lo = glm::min(lo, g.bc - g.br), hi = glm::max(hi, g.bc + g.br);
+  const double tol = geoms.empty() ? 0.0 : 1e-6 * glm::length(hi - lo);
+  return sampleParts(geoms, {}, count, seed, tol);
 }
 
 Model canonicalModel(const Model& model) {

@@ -52,6 +52,11 @@ struct ElemGeom {
   bool plane = false;  // triangle with tangent planes
   glm::dvec3 m{0.0}, nPlus{0.0}, nMinus{0.0}, dual1{0.0}, dual2{0.0};
   double sinPlane = 0.0;
+  // Edge cones 01, 12, 20 (index 0 is the segment of a 2-element): axis, length, tangent slope;
+  // length 0 marks an edge whose larger end sphere holds the other (then `big` is that end).
+  std::array<glm::dvec3, 3> axis{};
+  std::array<double, 3> length{}, slope{};
+  std::array<int, 3> big{};
   glm::dvec3 bc{0.0};  // bounding sphere: |p - bc| - br <= distance
   double br = 0.0;
 };
@@ -97,8 +102,13 @@ struct Target {
 // Builds the target: every vertex plus @p samples area-uniform points.
 Target makeTarget(const TriangleMesh& mesh, size_t samples, size_t boundarySamples, uint64_t seed);
 
-// Area-uniform boundary samples of a canonical @p model (runtime sampleBoundary), parameterised
-// by element.
+// Area-uniform samples of the boundary of the union of @p geoms: points on the parts' surfaces
+// (corner spheres, edge-cone sides, tangent triangles) that neither those elements nor @p others
+// hold deeper than @p tolerance; at most @p count, from at most 20 x count candidates.
+std::vector<BoundarySample> sampleParts(const std::vector<ElemGeom>& geoms,
+                                        const std::vector<ElemGeom>& others, size_t count,
+                                        uint64_t seed, double tolerance);
+// Area-uniform boundary samples of @p model, parameterised by element.
 std::vector<BoundarySample> sampleModelBoundary(const Model& model, size_t count, uint64_t seed);
 
 // How the continuous fit runs.
@@ -128,7 +138,9 @@ struct SearchOptions {
   double maxHausdorff = -1.0;  // inverse mode: stop before the sampled error passes this
   FitOptions stepFit{1, 8, 12.0, 1.0};
   int newBoundarySamples = 96;
-  double timeBudgetMs = 8000.0;
+  int refinePairs = 8;        // pairs, best first, whose end-sphere merges are also tried
+  int moveRounds = 4;         // accepted element moves at most
+  double timeBudgetMs = 0.0;  // > 0: cheaper steps once spent (makes results load-dependent)
 };
 
 // Collapses @p model with a measured-error cost until the target is reached (or, in the inverse

@@ -31,9 +31,10 @@ struct OptimizeSettings {
   /// Inverse mode: when > 0, the fewest spheres whose two-sided Hausdorff distance stays under
   /// this percentage of the bounding-box diagonal (BuildSettings::targetSpheres is then ignored).
   double maxHausdorffPercent = -1.0;
-  /// Soft wall-clock budget of the search in milliseconds (the collapse still reaches the target
-  /// when it runs out, with cheaper steps).
-  double timeBudgetMs = 8000.0;
+  /// Soft wall-clock budget of the search in milliseconds, 0 = none (the collapse still reaches
+  /// the target when it runs out, with cheaper steps). A budget makes the result depend on the
+  /// machine's speed and load, so it is off by default to keep the result deterministic.
+  double timeBudgetMs = 0.0;
   /// Samples each way of the final check, which decides between the optimised result and the
   /// plain SQEM result (the optimiser never returns one worse than the SQEM result on it).
   size_t checkSamples = 20000;
