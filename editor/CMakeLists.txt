@@ -14,3 +14,14 @@ install(TARGETS spheremesh-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # there is no display). tests/viewer/screenshot_test.sh runs it with the program smoke tests.
 add_executable(spheremesh-viewer-glcheck viewer_gl_check.cpp)
 target_link_libraries(spheremesh-viewer-glcheck PRIVATE SphereMesh::viewer)
+
+# The editor (issue 8): its GL-free model in editor/editor/ (SphereMesh::editor_core, with the
+# tests/test_editor_* unit tests) and the program spheremesh-edit, beside `spheremesh` so that
+# `spheremesh edit ...` runs it. Both need the builder's collapse and SQEM.
+if(TARGET SphereMesh::builder)
+  add_subdirectory(editor)
+  add_executable(spheremesh-edit edit_main.cpp)
+  target_link_libraries(spheremesh-edit PRIVATE SphereMesh::editor_core SphereMesh::viewer)
+  set_target_properties(spheremesh-edit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/builder)
+  install(TARGETS spheremesh-edit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

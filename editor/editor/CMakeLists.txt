@@ -1,0 +1,24 @@
+# The editor's GL-free model (SphereMesh::editor_core): document, operations, undo/redo,
+# autosave, scripts, live figures. Needs the builder (collapse and SQEM); the window program
+# spheremesh-edit (editor/edit_main.cpp) is a thin layer over it.
+file(GLOB editor_core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(spheremesh_editor_core STATIC ${editor_core_sources})
+add_library(SphereMesh::editor_core ALIAS spheremesh_editor_core)
+target_include_directories(spheremesh_editor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+find_package(Threads REQUIRED)
+target_link_libraries(spheremesh_editor_core PUBLIC SphereMesh::builder SphereMesh::runtime
+                      Threads::Threads)
+
+# tests/test_editor_*.cpp are created by tests/CMakeLists.txt with the runtime only; once every
+# directory is read, hand them the editor model too (they compile to a skip without it, as they
+# test __has_include).
+function(spheremesh_link_editor_tests)
+  file(GLOB editor_tests ${CMAKE_SOURCE_DIR}/tests/test_editor_*.cpp)
+  foreach(src ${editor_tests})
+    get_filename_component(name ${src} NAME_WE)
+    if(TARGET ${name})
+      target_link_libraries(${name} PRIVATE SphereMesh::editor_core)
+    endif()
+  endforeach()
+endfunction()
+cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL spheremesh_link_editor_tests)
