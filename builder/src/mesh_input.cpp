@@ -2,6 +2,7 @@
 // SQEM needs is done on the plain triangle soup, so open, non-manifold and multi-part meshes
 // pass (OpenMesh's halfedge structure is only required by the optional decimation).
 #include "spheremesh/mesh_input.h"
+#include "spheremesh/triangle_mesh_io.h"
 
 #include <algorithm>
 #include <array>
@@ -304,7 +305,11 @@ TriangleMesh readTriangleMesh(const std::string& path, const InputOptions& optio
 #else
     throw Error(path + ": glTF input not yet supported");
 #endif
-  } else if (ext == "obj" || ext == "off" || ext == "ply" || ext == "stl") {
+  } else if (ext == "ply") {
+    // Our own PLY parser: OpenMesh's loops forever on some malformed headers (a fuzzer found
+    // "end_header" run into the next line), and this one is fuzzed with the sphere-mesh reader.
+    mesh = parseTriangleMeshPly(readFile(path), path);
+  } else if (ext == "obj" || ext == "off" || ext == "stl") {
     OmMesh om;
     bool ok = false;
     {

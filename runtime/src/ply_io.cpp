@@ -11,6 +11,7 @@
 #include "io_common.h"
 #include "spheremesh/error.h"
 #include "spheremesh/sphere_mesh_io.h"
+#include "spheremesh/triangle_mesh_io.h"
 
 namespace spheremesh {
 namespace {
@@ -63,9 +64,34 @@ struct VertexLayout {
 
 class PlyParser {
  public:
-  PlyParser(std::string_view bytes, const std::string& name) : bytes_(bytes), name_(name) {}
+  /// @p polygons: read a triangle mesh instead (no radius needed, faces of 3 or more indices,
+  /// fanned into triangles).
+  PlyParser(std::string_view bytes, const std::string& name, bool polygons = false)
+      : bytes_(bytes), name_(name), polygons_(polygons) {}
 
+  /// Parses a triangle mesh (constructed with polygons = true).
+  TriangleMesh parseTriangleMesh() {
+    SphereMesh soup = parseElements();
+    TriangleMesh mesh;
+    mesh.positions.reserve(soup.spheres.size());
+    for (const Sphere& s : soup.spheres) mesh.positions.push_back(s.center);
+    mesh.triangles.reserve(soup.triangles.size());
+    for (const Triangle& t : soup.triangles) mesh.triangles.push_back({t.a, t.b, t.c});
+    validateOrThrow(mesh, name_);
+    return mesh;
+  }
+
+  /// Parses a sphere-mesh and validates it.
   SphereMesh parse() {
+    SphereMesh mesh = parseElements();
+    validateOrThrow(mesh, name_);
+    return mesh;
+  }
+
+ private:
+  // Reads the vertex, face and edge elements into a SphereMesh (with radius 0 and fanned,
+  // possibly degenerate triangles in polygon mode); validation is the caller's.
+  SphereMesh parseElements() {
     parseHeader();
     const Element* vertex = find("vertex");
     if (!vertex) throw Error(name_ + ": PLY has no vertex element, so no spheres");
@@ -87,7 +113,7 @@ class PlyParser {
       if (slot < 0)
         throw Error(name_ + ":" + std::to_string(vertex->headerLine) +
                     ": PLY vertex element has no " + axis + " property");
-    if (layout.radius < 0)
+    if (layout.radius < 0 && !polygons_)
       throw Error(name_ +
                   ": not a sphere-mesh: the PLY vertex element has no \"radius\" (or \"r\")"
                   " property; a triangle mesh goes through the builder instead");
@@ -128,11 +154,9 @@ class PlyParser {
       if (lines_.nextNonBlank(line))
         failAt("unexpected " + io::quote(io::trim(line)) + " after the last PLY element");
     }
-    validateOrThrow(mesh, name_);
     return mesh;
   }
 
- private:
   // ---- header ---------------------------------------------------------------------------
 
   void parseHeader() {
@@ -293,10 +317,10 @@ class PlyParser {
       if (count < 0) failAt(e.name + " " + std::to_string(r) + ": negative list length");
       const uint64_t items = static_cast<uint64_t>(count);
       if (static_cast<int>(i) == faceList) {
-        if (items != 2 && items != 3)
-          failAt("face " + std::to_string(r) +
-                 ": expected 2 (segment) or 3 (triangle) indices, got " + std::to_string(items));
+        checkFaceSize(r, items);
+        if (items * sizeOf(p.type) > bytes_.size() - pos_) truncated(e, r, p);
         faceCount_ = items;
+        face_.resize(items);
         for (uint64_t k = 0; k < items; ++k) face_[k] = readBinary(p.type, e, r, p);
       } else {
         const uint64_t bytes = items * sizeOf(p.type);
@@ -342,10 +366,9 @@ class PlyParser {
         failAt(e.name + " " + std::to_string(r) + ": bad list length " + io::quote(t[k - 1]));
       const size_t items = static_cast<size_t>(count);
       if (static_cast<int>(i) == faceList) {
-        if (items != 2 && items != 3)
-          failAt("face " + std::to_string(r) +
-                 ": expected 2 (segment) or 3 (triangle) indices, got " + std::to_string(items));
+        checkFaceSize(r, items);
         faceCount_ = items;
+        face_.resize(items);
         for (size_t j = 0; j < items; ++j) face_[j] = next(p, p.type);
       } else {
         for (size_t j = 0; j < items; ++j) next(p, p.type);
@@ -412,13 +435,15 @@ class PlyParser {
   Sphere makeSphere(const std::vector<double>& row, const VertexLayout& l, uint64_t r) const {
     static const char* const kNames[4] = {"x", "y", "z", "radius"};
     const int slots[4] = {l.x, l.y, l.z, l.radius};
-    for (int k = 0; k < 4; ++k)
+    // A triangle mesh's vertices have no radius (slot -1): they read as points.
+    const int used = l.radius < 0 ? 3 : 4;
+    for (int k = 0; k < used; ++k)
       if (const char* problem = io::nonFiniteFloatProblem(row[slots[k]]); *problem)
         failAt("vertex " + std::to_string(r) + ": " + kNames[k] + " " + problem);
-    if (row[l.radius] < 0)
-      failAt("vertex " + std::to_string(r) + ": negative radius " + std::to_string(row[l.radius]));
-    return Sphere{glm::vec3(float(row[l.x]), float(row[l.y]), float(row[l.z])),
-                  float(row[l.radius])};
+    const double radius = l.radius < 0 ? 0.0 : row[l.radius];
+    if (radius < 0)
+      failAt("vertex " + std::to_string(r) + ": negative radius " + std::to_string(radius));
+    return Sphere{glm::vec3(float(row[l.x]), float(row[l.y]), float(row[l.z])), float(radius)};
   }
 
   uint32_t toIndex(double v, const char* what, uint64_t r) const {
@@ -431,7 +456,24 @@ class PlyParser {
     return static_cast<uint32_t>(v);
   }
 
+  // A sphere-mesh face has 2 (segment) or 3 (triangle) indices; a polygon mesh's at least 3.
+  void checkFaceSize(uint64_t r, uint64_t items) const {
+    if (polygons_ ? items < 3 : (items != 2 && items != 3))
+      failAt("face " + std::to_string(r) +
+             (polygons_ ? ": a polygon needs at least 3 indices, got "
+                        : ": expected 2 (segment) or 3 (triangle) indices, got ") +
+             std::to_string(items));
+  }
+
   void addFace(SphereMesh& mesh, uint64_t r) const {
+    if (polygons_) {
+      // A fan keeps the polygon's orientation; preparation drops what it makes degenerate.
+      const uint32_t first = toIndex(face_[0], "face", r);
+      for (size_t k = 1; k + 1 < faceCount_; ++k)
+        mesh.triangles.push_back(
+            {first, toIndex(face_[k], "face", r), toIndex(face_[k + 1], "face", r)});
+      return;
+    }
     uint32_t v[3];
     for (size_t k = 0; k < faceCount_; ++k) v[k] = toIndex(face_[k], "face", r);
     if (faceCount_ == 3)
@@ -449,7 +491,8 @@ class PlyParser {
   io::LineReader lines_{std::string_view()};
   uint64_t numSpheres_ = 0;
   std::vector<std::string_view> tokens_;  // ASCII tokens of the current line
-  double face_[3] = {0, 0, 0};
+  bool polygons_ = false;
+  std::vector<double> face_ = std::vector<double>(3, 0.0);
   size_t faceCount_ = 0;
 };
 
@@ -466,6 +509,10 @@ void appendBinary(std::string& out, T v) {
 
 SphereMesh parseSphereMeshPly(std::string_view bytes, const std::string& name) {
   return PlyParser(bytes, name).parse();
+}
+
+TriangleMesh parseTriangleMeshPly(std::string_view bytes, const std::string& name) {
+  return PlyParser(bytes, name, /*polygons=*/true).parseTriangleMesh();
 }
 
 std::string formatSphereMeshPly(const SphereMesh& mesh, bool binary) {
