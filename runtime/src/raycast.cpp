@@ -38,13 +38,25 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// Running min and max of boundary-crossing parameters.
+// Which piece of a primitive's boundary a crossing lies on, so that the hit normal comes from
+// that piece's formula rather than a closest-point query.
+enum Piece : uint8_t {
+  kCap0 = 0,     // + cone index: cap of the cone's sphere 0
+  kCap1 = 3,     // + cone index: cap of sphere 1
+  kLateral = 6,  // + cone index: lateral surface
+  kPlus = 9,     // tangent triangle on the n+ plane
+  kMinus = 10,   // tangent triangle on the n- plane
+  kBall = 11,    // a sphere primitive
+};
+
+// Running min and max of boundary-crossing parameters, with their pieces.
 struct Crossings {
   float lo = kInf;
   float hi = -kInf;
-  void add(float t) {
-    lo = std::min(lo, t);
-    hi = std::max(hi, t);
+  uint8_t loPiece = 0, hiPiece = 0;
+  void add(float t, uint8_t piece) {
+    if (t < lo) lo = t, loPiece = piece;
+    if (t > hi) hi = t, hiPiece = piece;
   }
   bool any() const { return lo <= hi; }
 };
@@ -63,11 +75,12 @@ inline bool sphereRoots(glm::vec3 c, float r, glm::vec3 o, glm::vec3 d, float& t
   return true;
 }
 
-// Crossings of the line o + t d with the boundary of one round cone (see the file comment).
-inline void coneCrossings(const RoundConeData& k, glm::vec3 o, glm::vec3 d, Crossings& out) {
+// Crossings of the line o + t d with the boundary of round cone @p i of a primitive.
+inline void coneCrossings(const RoundConeData& k, uint8_t i, glm::vec3 o, glm::vec3 d,
+                          Crossings& out) {
   float t0, t1;
   if (k.length == 0.0f) {  // an edge whose end sphere holds the other: that sphere
-    if (sphereRoots(k.c0, k.r0, o, d, t0, t1)) out.add(t0), out.add(t1);
+    if (sphereRoots(k.c0, k.r0, o, d, t0, t1)) out.add(t0, kCap0 + i), out.add(t1, kCap0 + i);
     return;
   }
   const float s = k.dr * k.invLength, c2 = 1.0f - s * s;
@@ -79,14 +92,6 @@ inline void coneCrossings(const RoundConeData& k, glm::vec3 o, glm::vec3 d, Cros
   // pieces, so rounding cannot drop a hit that falls exactly on the seam (the pieces meet
   // tangentially there, so the parameter error this admits is second order).
   const float eps = 1e-5f * (k.length + k.r0 + r1);
-  if (sphereRoots(k.c0, k.r0, o, d, t0, t1)) {
-    if (x0 + t0 * dx <= lo + eps) out.add(t0);
-    if (x0 + t1 * dx <= lo + eps) out.add(t1);
-  }
-  if (sphereRoots(k.c0 + k.length * k.axis, r1, o, d, t0, t1)) {
-    if (x0 + t0 * dx >= hi - eps) out.add(t0);
-    if (x0 + t1 * dx >= hi - eps) out.add(t1);
-  }
   // Lateral cone c^2 y^2 = (r0 + s x)^2 with y^2 = |qp + t dp|^2 (radial parts): A t^2 + 2 B t + C.
   const glm::vec3 qp = q0 - x0 * k.axis, dp = d - dx * k.axis;
   const float g = k.r0 + s * x0;
@@ -94,22 +99,44 @@ inline void coneCrossings(const RoundConeData& k, glm::vec3 o, glm::vec3 d, Cros
   const float B = c2 * glm::dot(qp, dp) - s * dx * g;
   const float C = c2 * glm::dot(qp, qp) - g * g;
   const float disc = B * B - A * C;
-  if (disc < 0.0f) return;
-  // Stable roots (Numerical Recipes 5.6): q = -(B + sign(B) sqrt(disc)), t = q / A and C / q.
-  const float q = -(B + std::copysign(std::sqrt(disc), B));
-  auto lateral = [&](float t) {
-    float x = x0 + t * dx;
-    if (x >= lo - eps && x <= hi + eps) out.add(t);
-  };
-  if (A != 0.0f) lateral(q / A);
-  if (q != 0.0f) lateral(C / q);
+  // The round cone lies in the convex solid K = {c y <= r0 + s x} of its lateral cone (both cap
+  // spheres touch the cone from inside). A line that never crosses K's surface (no root on the
+  // right nappe, r0 + s x >= 0) and does not start in it misses K, hence the round cone too.
+  bool crossesK = false;
+  if (disc >= 0.0f) {
+    // Stable roots (Numerical Recipes 5.6): q = -(B + sign(B) sqrt(disc)), t = q / A and C / q.
+    const float q = -(B + std::copysign(std::sqrt(disc), B));
+    const bool has0 = A != 0.0f, has1 = q != 0.0f;
+    const float l0 = has0 ? q / A : 0.0f, l1 = has1 ? C / q : 0.0f;
+    const float x0l = x0 + l0 * dx, x1l = x0 + l1 * dx;
+    const bool in0 = has0 && x0l >= lo - eps && x0l <= hi + eps;
+    const bool in1 = has1 && x1l >= lo - eps && x1l <= hi + eps;
+    // Two lateral crossings inside the band are K's, and so the round cone's, entry and exit.
+    if (in0 && in1) {
+      out.add(l0, kLateral + i), out.add(l1, kLateral + i);
+      return;
+    }
+    if (in0) out.add(l0, kLateral + i);
+    if (in1) out.add(l1, kLateral + i);
+    crossesK = (has0 && k.r0 + s * x0l >= -eps) || (has1 && k.r0 + s * x1l >= -eps);
+  }
+  // Not crossing K: the line is all in K or all out; out when its point at t = 0 is (c y0 > g).
+  if (!crossesK && (g < 0.0f || C > 0.0f)) return;
+  if (sphereRoots(k.c0, k.r0, o, d, t0, t1)) {
+    if (x0 + t0 * dx <= lo + eps) out.add(t0, kCap0 + i);
+    if (x0 + t1 * dx <= lo + eps) out.add(t1, kCap0 + i);
+  }
+  if (sphereRoots(k.c0 + k.length * k.axis, r1, o, d, t0, t1)) {
+    if (x0 + t0 * dx >= hi - eps) out.add(t0, kCap1 + i);
+    if (x0 + t1 * dx >= hi - eps) out.add(t1, kCap1 + i);
+  }
 }
 
 // Crossing of the line with a tangent triangle (Moeller and Trumbore 1997), with a small
 // barycentric tolerance so that a ray through the seam between a triangle and an edge cone is
 // seen by at least one of them.
 inline void triangleCrossing(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 o, glm::vec3 d,
-                             Crossings& out) {
+                             uint8_t piece, Crossings& out) {
   const glm::vec3 e1 = b - a, e2 = c - a;
   const glm::vec3 pv = glm::cross(d, e2);
   const float det = glm::dot(e1, pv);
@@ -122,7 +149,7 @@ inline void triangleCrossing(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 o,
   const glm::vec3 qv = glm::cross(tv, e1);
   const float v = glm::dot(d, qv) * inv;
   if (v < -kTol || u + v > 1.0f + kTol) return;
-  out.add(glm::dot(e2, qv) * inv);
+  out.add(glm::dot(e2, qv) * inv, piece);
 }
 
 // The crossings of one primitive with the line o + t d (o already moved near the primitive).
@@ -132,44 +159,100 @@ inline Crossings primitiveCrossings(const Primitive& prim, glm::vec3 o, glm::vec
   switch (prim.kind) {
     case PrimitiveKind::Sphere:
       if (sphereRoots(prim.corners[0].center, prim.corners[0].radius, o, d, t0, t1))
-        x.add(t0), x.add(t1);
+        x.add(t0, kBall), x.add(t1, kBall);
       return x;
     case PrimitiveKind::RoundCone:
-      coneCrossings(prim.cones[0], o, d, x);
+      coneCrossings(prim.cones[0], 0, o, d, x);
       return x;
     case PrimitiveKind::Wedge:
       break;
   }
-  for (int i = 0; i < 3; ++i) coneCrossings(prim.cones[i], o, d, x);
   if (prim.hasTangentPlanes) {
+    // The wedge lies between its two tangent planes: a line that misses that dihedral region
+    // misses the wedge (two dot products per plane).
+    const glm::vec3 q = o - prim.corners[0].center;
+    float lo = -kInf, hi = kInf;
+    for (const glm::vec3* n : {&prim.nPlus, &prim.nMinus}) {
+      const float a = glm::dot(*n, q) - prim.corners[0].radius, b = glm::dot(*n, d);
+      if (b > 0.0f)
+        hi = std::min(hi, -a / b);
+      else if (b < 0.0f)
+        lo = std::max(lo, -a / b);
+      else if (a > 0.0f)
+        return x;
+    }
+    if (lo > hi + 1e-5f * prim.boundingSphere.radius) return x;
+    uint8_t piece = kPlus;
     for (const glm::vec3* n : {&prim.nPlus, &prim.nMinus}) {
       triangleCrossing(prim.corners[0].center + prim.corners[0].radius * *n,
                        prim.corners[1].center + prim.corners[1].radius * *n,
-                       prim.corners[2].center + prim.corners[2].radius * *n, o, d, x);
+                       prim.corners[2].center + prim.corners[2].radius * *n, o, d, piece++, x);
     }
+    // Both tangent triangles crossed: those are the entry and the exit (a convex body's boundary
+    // meets a line twice), so the edge cones need no test.
+    if (x.any() && x.lo < x.hi) return x;
   }
+  for (uint8_t i = 0; i < 3; ++i) coneCrossings(prim.cones[i], i, o, d, x);
   return x;
 }
 
+// Outward unit normal of @p prim at boundary point @p p on piece @p piece.
+glm::vec3 pieceNormal(const Primitive& prim, uint8_t piece, glm::vec3 p) {
+  glm::vec3 n(0.0f);
+  if (piece == kPlus) return prim.nPlus;
+  if (piece == kMinus) return prim.nMinus;
+  if (piece == kBall) {
+    n = p - prim.corners[0].center;
+  } else {
+    const RoundConeData& k = prim.cones[piece % 3];
+    if (piece < kCap1 || k.length == 0.0f) {
+      n = p - k.c0;
+    } else if (piece < kLateral) {
+      n = p - (k.c0 + k.length * k.axis);
+    } else {
+      // Lateral: -s along the axis, sqrt(1 - s^2) radially; exact even where p - c(t) is small.
+      const glm::vec3 q = p - k.c0;
+      const glm::vec3 v = q - glm::dot(q, k.axis) * k.axis;
+      const float y = glm::length(v), s = k.dr * k.invLength;
+      if (y > 0.0f) return -s * k.axis + std::sqrt(std::max(0.0f, 1.0f - s * s)) * (v / y);
+    }
+  }
+  const float len = glm::length(n);
+  if (len > 0.0f) return n / len;
+  return closest(prim, p).normal;  // a zero-radius cap: no direction from its centre
+}
+
+// An interval with the pieces of its ends (the public RayInterval carries only parameters).
+struct Span {
+  float enter, exit;
+  uint8_t enterPiece, exitPiece;
+};
+
 // intersectLine() without the normalisation check: bounding-sphere rejection, then the
 // crossings from an origin moved next to the primitive.
-inline bool lineInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, RayInterval& out) {
+// With @p beyond, a primitive whose bounding sphere is entered after it is skipped (first hits).
+inline bool lineInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, Span& out,
+                         float beyond = kInf) {
   const Sphere& bs = prim.boundingSphere;
   const float shift = glm::dot(bs.center - o, d);
   const glm::vec3 near = o + shift * d;
   const glm::vec3 off = near - bs.center;
-  if (glm::dot(off, off) > bs.radius * bs.radius) return false;
+  const float h = bs.radius * bs.radius - glm::dot(off, off);
+  if (h < 0.0f) return false;
+  if (beyond < kInf && shift - std::sqrt(h) > beyond) return false;
   Crossings x = primitiveCrossings(prim, near, d);
   if (!x.any()) return false;
-  out = {x.lo + shift, x.hi + shift};
+  out = {x.lo + shift, x.hi + shift, x.loPiece, x.hiPiece};
   return true;
 }
 
-// A ray prepared for traversal: unit direction and its reciprocal (zero components replaced by
-// a huge value of the same sign so that the slab test needs no special case and makes no NaN).
+// A ray prepared for traversal: unit direction, its reciprocal (zero components replaced by a
+// huge value of the same sign, so the slab test needs no special case and makes no NaN), and for
+// each axis which box corner is met first (offsets into the six floats of an Aabb).
 struct PreparedRay {
   glm::vec3 o, d, inv;
   float maxT;
+  int nearX, nearY, nearZ;
   bool valid;
 };
 
@@ -183,26 +266,32 @@ PreparedRay prepare(const Ray& ray) {
   r.d = ray.direction / len;
   for (int i = 0; i < 3; ++i)
     r.inv[i] = std::abs(r.d[i]) > 1e-30f ? 1.0f / r.d[i] : std::copysign(1e30f, r.d[i]);
+  r.nearX = r.inv.x < 0.0f ? 3 : 0;
+  r.nearY = r.inv.y < 0.0f ? 4 : 1;
+  r.nearZ = r.inv.z < 0.0f ? 5 : 2;
   r.maxT = ray.maxDistance;
   return r;
 }
 
-// Slab test (Kay and Kajiya 1986): the ray's entry into @p b if it meets it within [0, tmax],
-// else infinity.
+// Slab test (Kay and Kajiya 1986; the sign-selected corners of Williams et al. 2005): the ray's
+// entry into @p b if it meets it within [0, tmax], else infinity.
 inline float slab(const Aabb& b, const PreparedRay& r, float tmax) {
-  const glm::vec3 t1 = (b.min - r.o) * r.inv, t2 = (b.max - r.o) * r.inv;
-  const float tn =
-      std::max({std::min(t1.x, t2.x), std::min(t1.y, t2.y), std::min(t1.z, t2.z), 0.0f});
-  const float tf =
-      std::min({std::max(t1.x, t2.x), std::max(t1.y, t2.y), std::max(t1.z, t2.z), tmax});
+  static_assert(sizeof(Aabb) == 6 * sizeof(float));
+  const float* f = &b.min.x;
+  const float tnx = (f[r.nearX] - r.o.x) * r.inv.x, tfx = (f[3 - r.nearX] - r.o.x) * r.inv.x;
+  const float tny = (f[r.nearY] - r.o.y) * r.inv.y, tfy = (f[5 - r.nearY] - r.o.y) * r.inv.y;
+  const float tnz = (f[r.nearZ] - r.o.z) * r.inv.z, tfz = (f[7 - r.nearZ] - r.o.z) * r.inv.z;
+  const float tn = std::max(std::max(tnx, tny), std::max(tnz, 0.0f));
+  const float tf = std::min(std::min(tfx, tfy), std::min(tfz, tmax));
   return tn <= tf ? tn : kInf;
 }
 
-RayHit makeHit(const Primitive& prim, uint32_t index, const PreparedRay& r, float t, bool exit) {
+RayHit makeHit(const Primitive& prim, uint32_t index, const PreparedRay& r, float t, uint8_t piece,
+               bool exit) {
   RayHit h;
   h.distance = t;
   h.point = r.o + t * r.d;
-  h.normal = closest(prim, h.point).normal;
+  h.normal = pieceNormal(prim, piece, h.point);
   h.primitive = index;
   h.exit = exit;
   return h;
@@ -234,40 +323,42 @@ void forEachAlong(const Shape& shape, const PreparedRay& r, Visit&& visit) {
   }
 }
 
-struct Piece {
-  RayInterval iv;
+struct Stretch {
+  Span iv;
   uint32_t prim;
 };
 
 // Every primitive interval along the ray that reaches [0, maxT], sorted by entry.
-void gatherIntervals(const Shape& shape, const PreparedRay& r, std::vector<Piece>& pieces) {
+void gatherIntervals(const Shape& shape, const PreparedRay& r, std::vector<Stretch>& pieces) {
   forEachAlong(shape, r, [&](uint32_t i) {
-    RayInterval iv;
+    Span iv;
     if (lineInterval(shape.primitives()[i], r.o, r.d, iv) && iv.exit >= 0.0f && iv.enter <= r.maxT)
       pieces.push_back({iv, i});
   });
-  std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) {
+  std::sort(pieces.begin(), pieces.end(), [](const Stretch& a, const Stretch& b) {
     return a.iv.enter < b.iv.enter || (a.iv.enter == b.iv.enter && a.prim < b.prim);
   });
 }
 
 // The union's exit for an origin inside it: chain the intervals that overlap from t = 0 on.
 std::optional<RayHit> exitFromInside(const Shape& shape, const PreparedRay& r) {
-  std::vector<Piece> pieces;
+  std::vector<Stretch> pieces;
   gatherIntervals(shape, r, pieces);
   float cur = 0.0f;
   uint32_t prim = kNoPrimitive;
-  for (const Piece& p : pieces) {
+  uint8_t piece = 0;
+  for (const Stretch& p : pieces) {
     if (p.iv.enter > cur) break;
-    if (p.iv.exit >= cur) cur = p.iv.exit, prim = p.prim;
+    if (p.iv.exit >= cur) cur = p.iv.exit, prim = p.prim, piece = p.iv.exitPiece;
   }
   if (prim == kNoPrimitive || cur > r.maxT) return std::nullopt;
-  return makeHit(shape.primitives()[prim], prim, r, cur, true);
+  return makeHit(shape.primitives()[prim], prim, r, cur, piece, true);
 }
 
 // Front-to-back traversal for the first entry; sets @p inside (and stops) when some primitive
 // holds the origin. With @p any, stops at the first entry found.
-uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& best, bool& inside) {
+uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& best, uint8_t& piece,
+                    bool& inside) {
   const Bvh& bvh = shape.bvh();
   const auto& nodes = bvh.nodes();
   const auto& prims = shape.primitives();
@@ -289,15 +380,16 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
       if (n.leaf()) {
         for (uint32_t k = n.offset, end = n.offset + n.count; k < end; ++k) {
           if (!(slab(bvh.itemBoxes()[k], r, best) <= best)) continue;
-          RayInterval iv;
+          Span iv;
           const uint32_t item = bvh.items()[k];
-          if (!lineInterval(prims[item], r.o, r.d, iv) || iv.exit < 0.0f) continue;
+          if (!lineInterval(prims[item], r.o, r.d, iv, best) || iv.exit < 0.0f) continue;
           if (iv.enter < 0.0f) {
             inside = true;
             return kNoPrimitive;
           }
           if (iv.enter <= best) {
             best = iv.enter;
+            piece = iv.enterPiece;
             winner = item;
             if (any) return winner;
           }
@@ -323,18 +415,20 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
 std::optional<RayHit> castPrepared(const Shape& shape, const PreparedRay& r) {
   if (!r.valid) return std::nullopt;
   float best;
+  uint8_t piece = 0;
   bool inside;
-  uint32_t winner = firstEntry(shape, r, false, best, inside);
+  uint32_t winner = firstEntry(shape, r, false, best, piece, inside);
   if (inside) return exitFromInside(shape, r);
   if (winner == kNoPrimitive) return std::nullopt;
-  return makeHit(shape.primitives()[winner], winner, r, best, false);
+  return makeHit(shape.primitives()[winner], winner, r, best, piece, false);
 }
 
 bool anyPrepared(const Shape& shape, const PreparedRay& r) {
   if (!r.valid) return false;
   float best;
+  uint8_t piece = 0;
   bool inside;
-  uint32_t winner = firstEntry(shape, r, true, best, inside);
+  uint32_t winner = firstEntry(shape, r, true, best, piece, inside);
   return inside || winner != kNoPrimitive;
 }
 
@@ -343,19 +437,19 @@ bool anyPrepared(const Shape& shape, const PreparedRay& r) {
 std::optional<RayInterval> intersectLine(const Primitive& prim, glm::vec3 origin,
                                          glm::vec3 unitDir) {
   assert(std::abs(glm::dot(unitDir, unitDir) - 1.0f) < 1e-4f);
-  RayInterval iv;
+  Span iv;
   if (!lineInterval(prim, origin, unitDir, iv)) return std::nullopt;
-  return iv;
+  return RayInterval{iv.enter, iv.exit};
 }
 
 std::optional<RayHit> raycast(const Primitive& prim, const Ray& ray) {
   PreparedRay r = prepare(ray);
   if (!r.valid) return std::nullopt;
-  RayInterval iv;
+  Span iv;
   if (!lineInterval(prim, r.o, r.d, iv) || iv.exit < 0.0f || iv.enter > r.maxT) return std::nullopt;
-  if (iv.enter >= 0.0f) return makeHit(prim, 0, r, iv.enter, false);
+  if (iv.enter >= 0.0f) return makeHit(prim, 0, r, iv.enter, iv.enterPiece, false);
   if (iv.exit > r.maxT) return std::nullopt;
-  return makeHit(prim, 0, r, iv.exit, true);
+  return makeHit(prim, 0, r, iv.exit, iv.exitPiece, true);
 }
 
 std::optional<RayHit> raycast(const Shape& shape, const Ray& ray) {
@@ -369,20 +463,22 @@ bool raycastAny(const Shape& shape, const Ray& ray) {
 size_t raycastAll(const Shape& shape, const Ray& ray, std::vector<RayHit>& out) {
   PreparedRay r = prepare(ray);
   if (!r.valid) return 0;
-  std::vector<Piece> pieces;
+  std::vector<Stretch> pieces;
   gatherIntervals(shape, r, pieces);
   const size_t before = out.size();
   const auto& prims = shape.primitives();
   size_t i = 0;
   while (i < pieces.size()) {
     // One connected run of overlapping intervals is one stretch of solid.
-    float enter = pieces[i].iv.enter, exit = pieces[i].iv.exit;
-    uint32_t first = pieces[i].prim, last = pieces[i].prim;
-    for (++i; i < pieces.size() && pieces[i].iv.enter <= exit; ++i)
-      if (pieces[i].iv.exit > exit) exit = pieces[i].iv.exit, last = pieces[i].prim;
+    const Stretch& start = pieces[i];
+    const Stretch* end = &start;
+    for (++i; i < pieces.size() && pieces[i].iv.enter <= end->iv.exit; ++i)
+      if (pieces[i].iv.exit > end->iv.exit) end = &pieces[i];
+    const float enter = start.iv.enter, exit = end->iv.exit;
     if (enter >= 0.0f && enter <= r.maxT)
-      out.push_back(makeHit(prims[first], first, r, enter, false));
-    if (exit >= 0.0f && exit <= r.maxT) out.push_back(makeHit(prims[last], last, r, exit, true));
+      out.push_back(makeHit(prims[start.prim], start.prim, r, enter, start.iv.enterPiece, false));
+    if (exit >= 0.0f && exit <= r.maxT)
+      out.push_back(makeHit(prims[end->prim], end->prim, r, exit, end->iv.exitPiece, true));
   }
   return out.size() - before;
 }
