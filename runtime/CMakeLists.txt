@@ -18,3 +18,12 @@ install(TARGETS spheremesh_runtime EXPORT SphereMeshTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/spheremesh DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# Queries take square roots in their inner loops. With errno semantics GCC guards every inlined
+# sqrtss with a compare and a libcall to sqrtf for negative input (only to set errno, which
+# nothing here reads); -fno-math-errno drops the guard and lets loops vectorise to sqrtps.
+# NaN and infinity results are unchanged (unlike -ffast-math, which validation relies on not
+# having). Private: consumers' own flags are theirs to choose.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(spheremesh_runtime PRIVATE -fno-math-errno)
+endif()

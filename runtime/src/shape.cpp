@@ -15,6 +15,32 @@
 namespace spheremesh {
 namespace {
 
+// Candidate grid. For a small shape, the bounds grown by kGridMargin of their diagonal are cut
+// into about kGridCellsPerPrimitive cubes per primitive; each cube lists the primitives that can
+// be the nearest anywhere in it. Signed distances are 1-Lipschitz, so for p in a cube of centre
+// c and half diagonal h, d_j(p) >= d_j(c) - h and the union's D(p) <= D(c) + h: a primitive
+// with d_j(c) > D(c) + 2h never wins there and is left out. A query evaluates the first
+// candidate (the nearest at c, usually the winner), then goes through the rest in order of
+// d_j(c), stopping once d_j(c) - |p - c| cannot beat the best, and skipping one whose plane
+// bound cannot: a primitive is convex, so its signed distance is convex too and lies above its
+// tangent plane at c, d_j(p) >= d_j(c) + n_j . (p - c), n_j the outward normal there. On a
+// sphere-mesh this replaces a BVH walk through heavily overlapping boxes by about one exact
+// evaluation. Points outside the grid, and shapes with more primitives (where the tree scales
+// better and the grid's memory would not), use the BVH.
+constexpr size_t kGridMaxPrimitives = 256;  // the entry's 8-bit primitive index
+constexpr float kGridCellsPerPrimitive = 32.0f;
+constexpr float kGridMaxCells = 4096.0f;
+constexpr float kGridMargin = 0.1f;
+// Normals are stored as round(127 n): the quantised n' is within kNormalError of n, so
+// n' . (p - c) - kNormalError |p - c| stays below n . (p - c).
+constexpr float kNormalScale = 127.0f;
+constexpr float kNormalError = 0.5f * 1.7320508f / kNormalScale * 1.001f;
+
+// Centre of grid cell (x, y, z); one function for build and query, so both round alike.
+inline glm::vec3 cellCenter(glm::vec3 origin, float cell, int x, int y, int z) {
+  return origin + cell * (glm::vec3(float(x), float(y), float(z)) + 0.5f);
+}
+
 // Steps of repeated nearest-boundary projection before falling back to the march.
 constexpr int kProjectionSteps = 32;
 // Steps of the inside march (each moves by the union's depth, which never crosses the boundary).
@@ -71,9 +97,160 @@ Shape::Shape(const SphereMesh& input) {
   for (Aabb& b : boxes) b = {b.min - pad, b.max + pad};
   bvh_ = Bvh::build(boxes, {.maxLeafSize = 4});
   tolerance_ = 4e-6f * scale;
+  buildGrid();
+}
+
+namespace {
+
+// One candidate of a box of cells: a primitive and its signed distance at the box centre.
+struct Candidate {
+  uint32_t primitive;
+  float distance;
+};
+
+// Recursive construction of the grid's candidate lists: a box of cells keeps those of its
+// parent's candidates that pass the 2h cut at its centre, then is halved along its longest side
+// down to single cells. Every primitive that wins somewhere in a box wins somewhere in the box
+// that holds it, so the parent's list holds the child's, and the nearest at the centre is in it.
+struct GridBuilder {
+  const std::vector<Primitive>& primitives;
+  glm::vec3 origin;
+  float cell;
+  int size[3];
+  // Float distances are off by a few ulps of the shape's scale: the slack (the boundary
+  // tolerance, far above that) keeps the cut and the keys conservative, so the grid answer is
+  // the brute-force minimum exactly.
+  float slack;
+  std::vector<Candidate> arena;   // the lists of the boxes on the recursion path, end to end
+  std::vector<Candidate> leaves;  // final lists, in visiting order
+  std::vector<std::pair<uint32_t, uint32_t>> cellRange;  // per cell: first, count in leaves
+
+  glm::vec3 centre(const int lo[3], const int hi[3]) const {
+    if (hi[0] - lo[0] == 1 && hi[1] - lo[1] == 1 && hi[2] - lo[2] == 1)
+      return cellCenter(origin, cell, lo[0], lo[1], lo[2]);
+    return origin + 0.5f * cell *
+                        glm::vec3(float(lo[0] + hi[0]), float(lo[1] + hi[1]), float(lo[2] + hi[2]));
+  }
+
+  // Box [lo, hi) of cells with centre c; its parent's list is arena[begin, end), sorted by
+  // distance at the parent's centre, which is @p step away from c.
+  void refine(const int lo[3], const int hi[3], glm::vec3 c, size_t begin, size_t end, float step) {
+    const glm::vec3 span(float(hi[0] - lo[0]), float(hi[1] - lo[1]), float(hi[2] - lo[2]));
+    const float h = 0.5f * cell * glm::length(span) * (1.0f + 1e-5f);  // rounded up
+    const float margin = 2.0f * (h + slack) + slack;
+    // The parent's nearest first gives a good best; a later candidate whose parent distance
+    // minus the step (a lower bound at c, 1-Lipschitz) is past the cut ends the scan, since the
+    // list is sorted by that distance and the cut only falls.
+    const size_t mine = arena.size();
+    float best = INFINITY;
+    for (size_t k = begin; k < end; ++k) {
+      const Candidate parent = arena[k];
+      if (parent.distance - step > best + margin) break;
+      const float d = signedDistance(primitives[parent.primitive], c);
+      best = std::min(best, d);
+      arena.push_back({parent.primitive, d});
+    }
+    const float cut = best + 2.0f * (h + slack);
+    size_t keep = mine;
+    for (size_t k = mine; k < arena.size(); ++k)
+      if (arena[k].distance <= cut) arena[keep++] = arena[k];
+    arena.resize(keep);
+    std::sort(arena.begin() + mine, arena.end(), [](const Candidate& a, const Candidate& b) {
+      return a.distance < b.distance || (a.distance == b.distance && a.primitive < b.primitive);
+    });
+    if (span.x * span.y * span.z == 1.0f) {
+      const size_t index = (size_t(lo[2]) * size[1] + lo[1]) * size[0] + lo[0];
+      cellRange[index] = {uint32_t(leaves.size()), uint32_t(keep - mine)};
+      leaves.insert(leaves.end(), arena.begin() + mine, arena.end());
+    } else {
+      int axis = 0;
+      for (int a = 1; a < 3; ++a)
+        if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
+      const int mid = lo[axis] + (hi[axis] - lo[axis]) / 2;
+      int hiA[3] = {hi[0], hi[1], hi[2]}, loB[3] = {lo[0], lo[1], lo[2]};
+      hiA[axis] = loB[axis] = mid;
+      const glm::vec3 ca = centre(lo, hiA), cb = centre(loB, hi);
+      // Steps rounded up a little: they must not understate the distance.
+      refine(lo, hiA, ca, mine, keep, glm::length(ca - c) * (1.0f + 1e-5f) + slack);
+      refine(loB, hi, cb, mine, keep, glm::length(cb - c) * (1.0f + 1e-5f) + slack);
+    }
+    arena.resize(mine);
+  }
+};
+
+}  // namespace
+
+void Shape::buildGrid() {
+  const size_t n = primitives_.size();
+  if (n > kGridMaxPrimitives) return;
+  const glm::vec3 margin(kGridMargin * glm::length(bounds_.extent()));
+  const glm::vec3 origin = bounds_.min - margin;
+  const glm::vec3 extent = bounds_.extent() + 2.0f * margin;
+  const float count = std::min(kGridMaxCells, kGridCellsPerPrimitive * float(n));
+  const float cell = std::cbrt(extent.x * extent.y * extent.z / count);
+  // A point-like shape or one whose volume over- or underflows gets no grid.
+  if (!(cell > 0.0f) || !std::isfinite(cell)) return;
+  GridBuilder b{primitives_, origin, cell, {}, tolerance_, {}, {}, {}};
+  for (int a = 0; a < 3; ++a) b.size[a] = std::max(1, int(std::ceil(extent[a] / cell)));
+  const size_t cells = size_t(b.size[0]) * b.size[1] * b.size[2];
+  b.cellRange.resize(cells);
+  // The root list: every primitive, "at distance -inf" so that none is cut before evaluation.
+  for (uint32_t j = 0; j < n; ++j) b.arena.push_back({j, -INFINITY});
+  const int lo[3] = {0, 0, 0};
+  b.refine(lo, b.size, b.centre(lo, b.size), 0, n, 0.0f);
+
+  cellStart_.assign(1, 0);
+  cellStart_.reserve(cells + 1);
+  cellEntries_.reserve(b.leaves.size());
+  for (size_t i = 0; i < cells; ++i) {
+    const glm::vec3 c = cellCenter(origin, cell, int(i % b.size[0]), int(i / b.size[0] % b.size[1]),
+                                   int(i / (size_t(b.size[0]) * b.size[1])));
+    const auto [first, length] = b.cellRange[i];
+    for (uint32_t k = first; k < first + length; ++k) {
+      const Candidate& cand = b.leaves[k];
+      const glm::vec3 normal = spheremesh::closest(primitives_[cand.primitive], c).normal;
+      CellEntry e{cand.distance - tolerance_, {}, uint8_t(cand.primitive)};
+      for (int a = 0; a < 3; ++a)  // |normal| <= 1: round to nearest, no clamp needed
+        e.normal[a] = int8_t(std::floor(kNormalScale * normal[a] + 0.5f));
+      cellEntries_.push_back(e);
+    }
+    cellStart_.push_back(uint32_t(cellEntries_.size()));
+  }
+  gridOrigin_ = origin;
+  gridCell_ = cell;
+  gridInvCell_ = 1.0f / cell;
+  for (int a = 0; a < 3; ++a) gridSize_[a] = b.size[a];
 }
 
 float Shape::nearest(glm::vec3 p, uint32_t* winner) const {
+  const glm::vec3 f = (p - gridOrigin_) * gridInvCell_;
+  // False for NaN coordinates and when there is no grid (size 0).
+  if (f.x >= 0.0f && f.y >= 0.0f && f.z >= 0.0f && f.x < float(gridSize_[0]) &&
+      f.y < float(gridSize_[1]) && f.z < float(gridSize_[2])) {
+    const int x = int(f.x), y = int(f.y), z = int(f.z);
+    const size_t cell = (size_t(z) * gridSize_[1] + y) * gridSize_[0] + x;
+    const glm::vec3 offset = p - cellCenter(gridOrigin_, gridCell_, x, y, z);
+    const float r = glm::length(offset);
+    const glm::vec3 scaled = offset * (1.0f / kNormalScale);
+    const float planeSlack = kNormalError * r;
+    const CellEntry* e = cellEntries_.data() + cellStart_[cell];
+    const CellEntry* end = cellEntries_.data() + cellStart_[cell + 1];
+    uint32_t win = e->primitive;
+    float best = spheremesh::signedDistance(primitives_[win], p);
+    // Sorted by key: once key - r cannot beat best, no later candidate can.
+    for (++e; e != end && e->key - r < best; ++e) {
+      const float plane = e->key + float(e->normal[0]) * scaled.x + float(e->normal[1]) * scaled.y +
+                          float(e->normal[2]) * scaled.z - planeSlack;
+      if (!(plane < best)) continue;
+      const float d = spheremesh::signedDistance(primitives_[e->primitive], p);
+      if (d < best) {
+        best = d;
+        win = e->primitive;
+      }
+    }
+    if (winner) *winner = win;
+    return best;
+  }
   return bvh_.nearest(
       p, [&](uint32_t i, float best) { return boundedDistance(i, p, best); }, INFINITY, winner);
 }
@@ -85,6 +262,9 @@ float Shape::signedDistance(glm::vec3 p) const {
 ShapeClosest Shape::closest(glm::vec3 p) const {
   uint32_t winner = 0;
   nearest(p, &winner);
+  // Nothing wins for a NaN point (every bound compares false): answer with primitive 0, whose
+  // closest() is NaN too, rather than index out of range.
+  if (winner >= primitives_.size()) winner = 0;
   ClosestPoint c = spheremesh::closest(primitives_[winner], p);
   return {c.distance, c.point, c.normal, winner};
 }

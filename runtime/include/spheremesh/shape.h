@@ -70,8 +70,18 @@ class Shape {
   float boundaryTolerance() const { return tolerance_; }
 
  private:
+  // One candidate of a grid cell (see shape.cpp): key = its signed distance at the cell centre
+  // minus a slack, the normal there quantised to int8 (for the plane bound), its index.
+  struct CellEntry {
+    float key;
+    int8_t normal[3];
+    uint8_t primitive;
+  };
+
   // Minimum signed distance over primitives and (when given) the primitive that has it.
   float nearest(glm::vec3 p, uint32_t* winner) const;
+  // Builds the candidate grid (small shapes only; see shape.cpp).
+  void buildGrid();
   // Signed distance of primitive i, or infinity when its bounding sphere shows it cannot beat
   // best.
   float boundedDistance(uint32_t i, glm::vec3 p, float best) const;
@@ -82,6 +92,15 @@ class Shape {
   Bvh bvh_;
   Aabb bounds_;
   float tolerance_ = 0.0f;
+
+  // Candidate grid: cells of side gridCell_ from gridOrigin_, gridSize_ of them per axis (all 0
+  // when there is no grid); cell c's candidates are cellEntries_[cellStart_[c], cellStart_[c+1]).
+  glm::vec3 gridOrigin_{0.0f};
+  float gridCell_ = 0.0f;
+  float gridInvCell_ = 0.0f;
+  int gridSize_[3] = {0, 0, 0};
+  std::vector<uint32_t> cellStart_;
+  std::vector<CellEntry> cellEntries_;
 };
 
 }  // namespace spheremesh
