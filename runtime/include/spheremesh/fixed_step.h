@@ -23,7 +23,7 @@ class FixedStep {
   }
 
   /// Adds @p elapsed seconds and returns how many steps to take now. A NaN, infinite or
-  /// negative @p elapsed throws spheremesh::Error; time beyond maxSteps steps is dropped (the
+  /// negative @p elapsed throws spheremesh::Error; time beyond maxSteps steps is dropped whole (the
   /// simulation runs slower than real time instead of freezing), see dropped().
   int advance(float elapsed) {
     if (!std::isfinite(elapsed) || elapsed < 0.0f)
@@ -35,8 +35,8 @@ class FixedStep {
       ++n;
     }
     if (accumulator_ >= double(step_)) {
-      dropped_ += accumulator_ - std::fmod(accumulator_, double(step_));
-      accumulator_ = std::fmod(accumulator_, double(step_));
+      dropped_ += accumulator_;
+      accumulator_ = 0.0;
     }
     return n;
   }

@@ -1,0 +1,211 @@
+#pragma once
+/// @file physics_world.h
+/// A simulation world: sphere-mesh rigid bodies (static, kinematic, dynamic), cloths and
+/// deforming (animated) sphere-mesh colliders, stepped at a fixed time step with substeps by
+/// extended position-based dynamics: Macklin et al. 2016 ("XPBD") and 2019 ("Small Steps in
+/// Physics Simulation") for particles, Müller et al. 2020 ("Detailed Rigid Body Simulation with
+/// Extended Position Based Dynamics") for rigid bodies and contacts, Macklin et al. 2014
+/// ("Unified Particle Physics for Real-Time Applications", section 6.1) for particle friction.
+///
+/// Narrow phase (until a shared contact-manifold API exists): contacts are found once per step
+/// with a speculative margin and re-evaluated in every substep against the tangent plane found
+/// at detection, moving with the body (Müller et al. 2020, section 3.5).
+///  - Body vs ground plane: the body's sphere-mesh spheres. The solid is the union of the convex
+///    hulls of its corner spheres, so its support point along -n is at a corner sphere: testing
+///    every corner sphere is exact and gives the whole manifold of a resting face.
+///  - Body vs body (and vs static scenery): the collision spheres of each (its spheres plus
+///    interpolated spheres sampled along segments and over triangles, RigidBody::samples)
+///    against the other's exact signed distance, both ways. Sampling misses at most the valley
+///    depth between neighbouring samples (3% of the local radius at the default spacing) in
+///    edge-on-edge contacts; face contacts are exact.
+///  - Cloth particle (a sphere of the cloth thickness) vs any body or deforming collider: the
+///    exact Shape::closest() distance and normal.
+/// Everything runs on one thread in a fixed order, so equal inputs give bit-identical states.
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <span>
+#include <tuple>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "spheremesh/cloth.h"
+#include "spheremesh/deforming_shape.h"
+#include "spheremesh/fixed_step.h"
+#include "spheremesh/rigid_body.h"
+#include "spheremesh/shape.h"
+
+namespace spheremesh {
+
+/// World-wide settings; the defaults simulate metres, kilograms and seconds under Earth gravity.
+struct WorldSettings {
+  glm::vec3 gravity{0.0f, -9.81f, 0.0f};  ///< m/s^2.
+  float timeStep = 1.0f / 60.0f;          ///< Fixed step, seconds, finite and > 0.
+  int substeps = 10;                      ///< XPBD substeps per step, in [1, 1000].
+  int maxStepsPerUpdate = 8;              ///< update() takes at most this many steps per call.
+  bool groundPlane = true;                ///< A static plane dot(groundNormal, x) = groundHeight.
+  glm::vec3 groundNormal{0.0f, 1.0f, 0.0f};  ///< Non-zero (normalised at construction).
+  float groundHeight = 0.0f;                 ///< Plane offset along the normal, m.
+  float groundStaticFriction = 0.6f;         ///< Coefficient, combined with the body's.
+  float groundDynamicFriction = 0.4f;        ///< Coefficient, combined with the body's.
+  float groundRestitution = 0.0f;            ///< Combined with the body's (the larger wins).
+  float contactMargin = 0.01f;               ///< Extra speculative detection distance, m, >= 0.
+  /// Speed caps, m/s and rad/s: no body or particle moves faster, which keeps any input finite
+  /// and bounds tunnelling: a body is caught by a surface it approaches at up to maxLinearSpeed
+  /// since detection looks |v| dt ahead.
+  float maxLinearSpeed = 100.0f;
+  float maxAngularSpeed = 100.0f;  ///< rad/s (see maxLinearSpeed).
+  float sleepLinearSpeed = 0.05f;  ///< Bodies slower than this (m/s)...
+  float sleepAngularSpeed = 0.1f;  ///< ...and this (rad/s)...
+  float timeToSleep = 0.5f;        ///< ...for this long (s), with their whole island, sleep.
+};
+
+/// Handle of a body in a PhysicsWorld (bodies are never removed, so handles stay valid).
+struct BodyId {
+  uint32_t index = UINT32_MAX;  ///< Position in creation order.
+  /// True for a handle that came from createBody().
+  bool valid() const { return index != UINT32_MAX; }
+};
+/// Handle of a cloth in a PhysicsWorld.
+struct ClothId {
+  uint32_t index = UINT32_MAX;  ///< Position in creation order.
+  /// True for a handle that came from createCloth().
+  bool valid() const { return index != UINT32_MAX; }
+};
+/// Handle of a deforming collider in a PhysicsWorld.
+struct ColliderId {
+  uint32_t index = UINT32_MAX;  ///< Position in creation order.
+  /// True for a handle that came from createDeformingCollider().
+  bool valid() const { return index != UINT32_MAX; }
+};
+
+/// A kinematic deforming sphere-mesh collider: pushes cloth, moves by its animation only.
+struct DeformingColliderDef {
+  std::shared_ptr<const DeformingShape> animation;  ///< Required.
+  double timeOffset = 0.0;                          ///< Animation time at world time 0, s.
+  float staticFriction = 0.6f;                      ///< Coefficient, combined with the cloth's.
+  float dynamicFriction = 0.4f;                     ///< Coefficient, combined with the cloth's.
+};
+
+/// A deforming collider owned by a PhysicsWorld.
+struct DeformingCollider {
+  std::shared_ptr<const DeformingShape> animation;  ///< Its clip.
+  double timeOffset = 0.0;                          ///< From the definition.
+  std::shared_ptr<const Shape> shape;               ///< Its shape now (end of the last step).
+  std::vector<Sphere> spheres;                      ///< Its spheres now.
+  std::vector<glm::vec3> centerVelocity;            ///< Per sphere over the last step, m/s.
+  std::vector<float> radiusVelocity;                ///< Per sphere over the last step, m/s.
+  float maxSurfaceSpeed = 0.0f;                     ///< Bound on every surface point's speed, m/s.
+  float staticFriction = 0.6f;                      ///< From the definition.
+  float dynamicFriction = 0.4f;                     ///< From the definition.
+
+  /// Velocity of the surface point @p point (normal @p normal) of primitive @p primitive of
+  /// shape: the corner spheres' velocities blended by the weights of @p point projected onto the
+  /// element's centre segment or triangle, each with its radius rate along the normal (exact for
+  /// translation and uniform growth; first order in the element's rotation).
+  glm::vec3 surfaceVelocity(uint32_t primitive, glm::vec3 point, glm::vec3 normal) const;
+};
+
+/// Counts from the last step.
+struct WorldStats {
+  uint32_t bodyPairs = 0;         ///< Broad-phase pairs tested.
+  uint32_t rigidContacts = 0;     ///< Body contacts found (within the margin).
+  uint32_t particleContacts = 0;  ///< Particle contacts found (within the margin).
+  uint32_t awakeBodies = 0;       ///< Dynamic bodies awake after the step.
+};
+
+/// The simulation. Not copyable; single-threaded; all objects are owned and reached by handle.
+class PhysicsWorld {
+ public:
+  /// Validates @p settings (throws spheremesh::Error naming the bad field).
+  explicit PhysicsWorld(const WorldSettings& settings = {});
+  /// Frees everything it owns.
+  ~PhysicsWorld();
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+
+  /// Adds a body (see makeRigidBody() for the checks; throws spheremesh::Error). Mass properties
+  /// are computed once per (shape, density, resolution) and shared.
+  BodyId createBody(const BodyDef& def);
+  /// Adds a cloth (see makeCloth(); throws spheremesh::Error).
+  ClothId createCloth(const ClothDef& def);
+  /// Adds a deforming collider at its pose for the current time (throws spheremesh::Error).
+  ColliderId createDeformingCollider(const DeformingColliderDef& def);
+
+  /// Advances by @p elapsed seconds of wall time in whole fixed steps (the rest is carried);
+  /// returns the steps taken. Throws spheremesh::Error for NaN, infinite or negative time; a
+  /// huge one is capped at maxStepsPerUpdate steps.
+  int update(float elapsed);
+  /// Takes one fixed step of settings().timeStep.
+  void step();
+
+  /// The body @p id (asserted valid).
+  const RigidBody& body(BodyId id) const { return bodies_[id.index]; }
+  /// Sets the velocity of a dynamic or kinematic body and wakes it (throws for non-finite).
+  void setBodyVelocity(BodyId id, glm::vec3 linear, glm::vec3 angular);
+  /// Teleports a body: shape origin to @p position, rotation @p orientation; wakes it.
+  void setBodyTransform(BodyId id, glm::vec3 position, glm::quat orientation);
+  /// The cloth @p id.
+  const Cloth& cloth(ClothId id) const { return cloths_[id.index]; }
+  /// The cloth @p id, for pinning and moving particles between steps.
+  Cloth& cloth(ClothId id) { return cloths_[id.index]; }
+  /// The deforming collider @p id.
+  const DeformingCollider& collider(ColliderId id) const { return colliders_[id.index]; }
+
+  /// Bodies created.
+  size_t bodyCount() const { return bodies_.size(); }
+  /// Cloths created.
+  size_t clothCount() const { return cloths_.size(); }
+  /// Deforming colliders created.
+  size_t colliderCount() const { return colliders_.size(); }
+  /// Simulated time, s (steps times timeStep).
+  double time() const { return double(steps_) * double(settings_.timeStep); }
+  /// Steps taken.
+  uint64_t stepCount() const { return steps_; }
+  /// The settings in effect (ground normal normalised).
+  const WorldSettings& settings() const { return settings_; }
+  /// Counts from the last step.
+  const WorldStats& stats() const { return stats_; }
+
+  /// FNV-1a (64-bit) over the bytes of every body's pose and velocities, every particle's
+  /// position and velocity and every collider's spheres, in creation order.
+  uint64_t stateHash() const;
+  /// Kinetic energy of dynamic bodies and free particles, J.
+  double kineticEnergy() const;
+  /// Gravitational potential energy -m g . x of dynamic bodies and free particles, J.
+  double potentialEnergy() const;
+
+ private:
+  struct RigidContact;
+  struct ParticleContact;
+  void updateColliders(float dt);
+  void detectBodyContacts(float dt);
+  void detectParticleContacts(float dt);
+  void integrateBodies(float h);
+  void solveBodyContacts(float h);
+  void solveParticleContacts(float h, float remaining);
+  void updateBodyVelocities(float h);
+  void solveBodyVelocities(float h);
+  void updateSleep(float dt);
+
+  WorldSettings settings_;
+  FixedStep clock_;
+  uint64_t steps_ = 0;
+  std::vector<RigidBody> bodies_;
+  std::vector<Cloth> cloths_;
+  std::vector<DeformingCollider> colliders_;
+  std::vector<RigidContact> bodyContacts_;
+  std::vector<ParticleContact> particleContacts_;
+  std::map<std::tuple<const Shape*, float, int>,
+           std::pair<std::shared_ptr<const Shape>, MassProperties>>
+      massCache_;
+  WorldStats stats_;
+};
+
+/// 64-bit FNV-1a of @p size bytes at @p data, continuing from @p hash.
+uint64_t fnv1a(const void* data, size_t size, uint64_t hash = 14695981039346656037ull);
+
+}  // namespace spheremesh

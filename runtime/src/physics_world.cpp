@@ -1,0 +1,788 @@
+// The simulation loop: XPBD substepping (Macklin et al. 2019, "Small Steps"), rigid bodies and
+// their contacts after Müller et al. 2020 ("Detailed Rigid Body Simulation with Extended Position
+// Based Dynamics": Algorithm 2; positional corrections eq. 2-9; contacts and static friction
+// section 3.5; dynamic friction and restitution section 3.6), particle friction after Macklin et
+// al. 2014 ("Unified Particle Physics", section 6.1). The narrow phase is described in
+// physics_world.h.
+
+#include "spheremesh/physics_world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <string>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "spheremesh/error.h"
+#include "spheremesh/primitive.h"
+
+namespace spheremesh {
+
+namespace {
+
+constexpr uint32_t kGround = UINT32_MAX;
+
+bool finite(glm::vec3 v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+glm::vec3 clampLength(glm::vec3 v, float max) {
+  float l2 = glm::dot(v, v);
+  if (l2 <= max * max) return v;
+  if (!std::isfinite(l2)) return glm::vec3(0.0f);
+  return v * (max / std::sqrt(l2));
+}
+
+// Müller et al. 2020, eq. 2-3: w = 1/m + (r x n)^T I^-1 (r x n).
+float generalizedInverseMass(const RigidBody& b, const glm::mat3& invInertia, glm::vec3 r,
+                             glm::vec3 n) {
+  if (!b.movable()) return 0.0f;
+  glm::vec3 rn = glm::cross(r, n);
+  return b.inverseMass + glm::dot(rn, invInertia * rn);
+}
+
+// Eq. 6-9: a positional impulse p at offset r moves the centre by p/m and turns by I^-1 (r x p).
+void applyPositionImpulse(RigidBody& b, const glm::mat3& invInertia, glm::vec3 r, glm::vec3 p) {
+  if (!b.movable()) return;
+  b.position += p * b.inverseMass;
+  glm::vec3 w = invInertia * glm::cross(r, p);
+  glm::quat dq(0.0f, w.x, w.y, w.z);
+  b.orientation = glm::normalize(b.orientation + 0.5f * (dq * b.orientation));
+}
+
+void applyVelocityImpulse(RigidBody& b, const glm::mat3& invInertia, glm::vec3 r, glm::vec3 p) {
+  if (!b.movable()) return;
+  b.linearVelocity += p * b.inverseMass;
+  b.angularVelocity += invInertia * glm::cross(r, p);
+}
+
+glm::vec3 pointVelocity(const RigidBody& b, glm::vec3 r) {
+  return b.linearVelocity + glm::cross(b.angularVelocity, r);
+}
+
+Aabb expand(Aabb b, float m) {
+  b.min -= glm::vec3(m);
+  b.max += glm::vec3(m);
+  return b;
+}
+
+// Nearest primitive of @p shape to @p p if its signed distance is below @p limit.
+bool nearestWithin(const Shape& shape, glm::vec3 p, float limit, ClosestPoint* out,
+                   uint32_t* primitive) {
+  const std::vector<Primitive>& prims = shape.primitives();
+  uint32_t winner = UINT32_MAX;
+  shape.bvh().nearest(
+      p, [&](uint32_t i, float) { return signedDistance(prims[i], p); }, limit, &winner);
+  if (winner == UINT32_MAX) return false;
+  *out = closest(prims[winner], p);
+  if (primitive) *primitive = winner;
+  return true;
+}
+
+float combineFriction(float a, float b) {
+  return std::sqrt(a * b);
+}
+
+// Closest point of triangle (a, b, c) to p as barycentric weights (Ericson, "Real-Time
+// Collision Detection", 5.1.5).
+glm::vec3 closestBarycentric(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c) {
+  glm::vec3 ab = b - a, ac = c - a, ap = p - a;
+  float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return {1, 0, 0};
+  glm::vec3 bp = p - b;
+  float d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return {0, 1, 0};
+  float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    float v = d1 / (d1 - d3);
+    return {1 - v, v, 0};
+  }
+  glm::vec3 cp = p - c;
+  float d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return {0, 0, 1};
+  float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    float w = d2 / (d2 - d6);
+    return {1 - w, 0, w};
+  }
+  float va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    float w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return {0, 1 - w, w};
+  }
+  float denom = va + vb + vc;
+  if (!(std::abs(denom) > 0.0f)) return {1, 0, 0};
+  float v = vb / denom, w = vc / denom;
+  return {1 - v - w, v, w};
+}
+
+}  // namespace
+
+// A sample sphere of body a against body b's surface (or the ground plane when b == kGround).
+struct PhysicsWorld::RigidContact {
+  uint32_t a = 0, b = kGround;
+  glm::vec3 sampleLocal{0.0f};  // a's sample centre, body-local
+  float sampleRadius = 0.0f;
+  glm::vec3 anchor{0.0f};  // b-local surface point (unused for the ground)
+  glm::vec3 normal{0.0f};  // b-local outward normal, or the world ground normal
+  float staticFriction = 0.0f, dynamicFriction = 0.0f, restitution = 0.0f;
+  // Substep state of the last position solve.
+  glm::vec3 n{0.0f}, rA{0.0f}, rB{0.0f};
+  float lambda = 0.0f, vnBefore = 0.0f;
+  bool touched = false;
+};
+
+// A cloth particle against the ground, a body or a deforming collider.
+struct PhysicsWorld::ParticleContact {
+  enum class Kind : uint8_t { Ground, Body, Deforming };
+  uint32_t cloth = 0, particle = 0, index = 0;
+  Kind kind = Kind::Ground;
+  glm::vec3 anchor{0.0f};  // body-local surface point, or deforming world point at step end
+  glm::vec3 normal{0.0f};  // body-local, or world
+  glm::vec3 surfaceVelocity{0.0f};  // deforming only
+  float staticFriction = 0.0f, dynamicFriction = 0.0f;
+};
+
+uint64_t fnv1a(const void* data, size_t size, uint64_t hash) {
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < size; ++i) {
+    hash ^= bytes[i];
+    hash *= 1099511628211ull;
+  }
+  return hash;
+}
+
+glm::vec3 DeformingCollider::surfaceVelocity(uint32_t primitive, glm::vec3 point,
+                                             glm::vec3 normal) const {
+  const SphereMesh& m = shape->mesh();
+  PrimitiveSource src = shape->source(primitive);
+  uint32_t idx[3] = {0, 0, 0};
+  float w[3] = {1.0f, 0.0f, 0.0f};
+  int count = 1;
+  if (src.element == PrimitiveKind::Sphere) {
+    idx[0] = src.index;
+  } else if (src.element == PrimitiveKind::RoundCone) {
+    const Segment& s = m.segments[src.index];
+    glm::vec3 a = m.spheres[s.a].center, d = m.spheres[s.b].center - a;
+    float l2 = glm::dot(d, d);
+    float t = l2 > 0.0f ? std::clamp(glm::dot(point - a, d) / l2, 0.0f, 1.0f) : 0.0f;
+    idx[0] = s.a, idx[1] = s.b, w[0] = 1.0f - t, w[1] = t, count = 2;
+  } else {
+    const Triangle& t = m.triangles[src.index];
+    glm::vec3 b = closestBarycentric(point, m.spheres[t.a].center, m.spheres[t.b].center,
+                                     m.spheres[t.c].center);
+    idx[0] = t.a, idx[1] = t.b, idx[2] = t.c, w[0] = b.x, w[1] = b.y, w[2] = b.z, count = 3;
+  }
+  glm::vec3 v(0.0f);
+  for (int i = 0; i < count; ++i)
+    v += w[i] * (centerVelocity[idx[i]] + radiusVelocity[idx[i]] * normal);
+  return v;
+}
+
+PhysicsWorld::PhysicsWorld(const WorldSettings& settings)
+    : settings_(settings), clock_(settings.timeStep, std::max(settings.maxStepsPerUpdate, 1)) {
+  const WorldSettings& s = settings_;
+  if (!finite(s.gravity)) throw Error("world: gravity is not finite");
+  if (s.substeps < 1 || s.substeps > 1000) throw Error("world: substeps must be in [1, 1000]");
+  if (s.maxStepsPerUpdate < 1) throw Error("world: maxStepsPerUpdate must be >= 1");
+  float nl = glm::length(s.groundNormal);
+  if (!(nl > 1e-6f) || !std::isfinite(nl) || !std::isfinite(s.groundHeight))
+    throw Error("world: the ground plane needs a finite non-zero normal and a finite height");
+  settings_.groundNormal = s.groundNormal / nl;
+  auto nonNeg = [](float v) { return std::isfinite(v) && v >= 0.0f; };
+  if (!nonNeg(s.groundStaticFriction) || !nonNeg(s.groundDynamicFriction))
+    throw Error("world: ground friction must be finite and >= 0");
+  if (!(s.groundRestitution >= 0.0f && s.groundRestitution <= 1.0f))
+    throw Error("world: groundRestitution must be in [0, 1]");
+  if (!nonNeg(s.contactMargin)) throw Error("world: contactMargin must be finite and >= 0");
+  if (!(s.maxLinearSpeed > 0.0f) || !(s.maxAngularSpeed > 0.0f) ||
+      !std::isfinite(s.maxLinearSpeed) || !std::isfinite(s.maxAngularSpeed))
+    throw Error("world: speed caps must be finite and > 0");
+  if (!nonNeg(s.sleepLinearSpeed) || !nonNeg(s.sleepAngularSpeed) || !nonNeg(s.timeToSleep))
+    throw Error("world: sleep thresholds must be finite and >= 0");
+}
+
+PhysicsWorld::~PhysicsWorld() = default;
+
+BodyId PhysicsWorld::createBody(const BodyDef& def) {
+  BodyDef d = def;
+  if (d.type == BodyType::Dynamic && d.shape && !d.massProperties && std::isfinite(d.density) &&
+      d.density > 0.0f) {
+    auto key = std::make_tuple(d.shape.get(), d.density, d.massSettings.resolution);
+    auto it = massCache_.find(key);
+    if (it == massCache_.end())
+      it = massCache_
+               .emplace(key, std::make_pair(d.shape, computeMassProperties(*d.shape, d.density,
+                                                                           d.massSettings)))
+               .first;
+    d.massProperties = it->second.second;
+  }
+  bodies_.push_back(makeRigidBody(d));
+  return {uint32_t(bodies_.size() - 1)};
+}
+
+ClothId PhysicsWorld::createCloth(const ClothDef& def) {
+  cloths_.push_back(makeCloth(def));
+  return {uint32_t(cloths_.size() - 1)};
+}
+
+ColliderId PhysicsWorld::createDeformingCollider(const DeformingColliderDef& def) {
+  if (!def.animation) throw Error("deforming collider: no animation");
+  if (!std::isfinite(def.timeOffset)) throw Error("deforming collider: timeOffset is not finite");
+  if (!(def.staticFriction >= 0.0f) || !(def.dynamicFriction >= 0.0f) ||
+      !std::isfinite(def.staticFriction) || !std::isfinite(def.dynamicFriction))
+    throw Error("deforming collider: friction must be finite and >= 0");
+  DeformingCollider c;
+  c.animation = def.animation;
+  c.timeOffset = def.timeOffset;
+  c.staticFriction = def.staticFriction;
+  c.dynamicFriction = def.dynamicFriction;
+  SphereMesh mesh = def.animation->meshAt(time() + def.timeOffset);
+  c.spheres = mesh.spheres;
+  c.shape = std::make_shared<const Shape>(mesh);
+  c.centerVelocity.assign(c.spheres.size(), glm::vec3(0.0f));
+  c.radiusVelocity.assign(c.spheres.size(), 0.0f);
+  colliders_.push_back(std::move(c));
+  return {uint32_t(colliders_.size() - 1)};
+}
+
+void PhysicsWorld::setBodyVelocity(BodyId id, glm::vec3 linear, glm::vec3 angular) {
+  if (!finite(linear) || !finite(angular)) throw Error("body: velocity is not finite");
+  RigidBody& b = bodies_[id.index];
+  if (b.type == BodyType::Static) return;
+  b.linearVelocity = clampLength(linear, settings_.maxLinearSpeed);
+  b.angularVelocity = clampLength(angular, settings_.maxAngularSpeed);
+  b.awake = true;
+  b.sleepTime = 0.0f;
+}
+
+void PhysicsWorld::setBodyTransform(BodyId id, glm::vec3 position, glm::quat orientation) {
+  glm::vec4 q(orientation.x, orientation.y, orientation.z, orientation.w);
+  if (!finite(position) || !(glm::length(q) > 1e-6f) || !std::isfinite(glm::length(q)))
+    throw Error("body: transform is not finite");
+  RigidBody& b = bodies_[id.index];
+  b.orientation = glm::normalize(orientation);
+  b.position = position + b.orientation * b.localCenter;
+  b.previousPosition = b.position;
+  b.previousOrientation = b.orientation;
+  b.awake = true;
+  b.sleepTime = 0.0f;
+}
+
+int PhysicsWorld::update(float elapsed) {
+  int n = clock_.advance(elapsed);
+  for (int i = 0; i < n; ++i) step();
+  return n;
+}
+
+void PhysicsWorld::step() {
+  const float dt = settings_.timeStep;
+  const float h = dt / float(settings_.substeps);
+  stats_ = {};
+  updateColliders(dt);
+  detectBodyContacts(dt);
+  detectParticleContacts(dt);
+  for (int s = 0; s < settings_.substeps; ++s) {
+    integrateBodies(h);
+    for (Cloth& c : cloths_) integrateParticles(c.particles, settings_.gravity, c.damping, h);
+    for (Cloth& c : cloths_) c.solveConstraints(h);
+    solveBodyContacts(h);
+    solveParticleContacts(h, dt - float(s + 1) * h);
+    updateBodyVelocities(h);
+    for (Cloth& c : cloths_) updateParticleVelocities(c.particles, h, settings_.maxLinearSpeed);
+    solveBodyVelocities(h);
+  }
+  ++steps_;
+  updateSleep(dt);
+}
+
+void PhysicsWorld::updateColliders(float dt) {
+  double t1 = time() + double(dt);
+  for (DeformingCollider& c : colliders_) {
+    SphereMesh mesh = c.animation->meshAt(t1 + c.timeOffset);
+    c.maxSurfaceSpeed = 0.0f;
+    for (size_t i = 0; i < c.spheres.size(); ++i) {
+      c.centerVelocity[i] = (mesh.spheres[i].center - c.spheres[i].center) / dt;
+      c.radiusVelocity[i] = (mesh.spheres[i].radius - c.spheres[i].radius) / dt;
+      c.maxSurfaceSpeed = std::max(
+          c.maxSurfaceSpeed, glm::length(c.centerVelocity[i]) + std::abs(c.radiusVelocity[i]));
+    }
+    c.spheres = mesh.spheres;
+    c.shape = std::make_shared<const Shape>(mesh);
+  }
+}
+
+void PhysicsWorld::detectBodyContacts(float dt) {
+  bodyContacts_.clear();
+  const size_t n = bodies_.size();
+  // Broad phase: sort and sweep along x over boxes grown by each body's travel in this step.
+  std::vector<Aabb> boxes(n);
+  std::vector<float> travel(n, 0.0f);
+  for (size_t i = 0; i < n; ++i) {
+    const RigidBody& b = bodies_[i];
+    if (b.type != BodyType::Static && b.awake)
+      travel[i] =
+          (glm::length(b.linearVelocity) + glm::length(b.angularVelocity) * b.boundingRadius) * dt;
+    boxes[i] = expand(b.worldBounds(), travel[i] + 0.5f * settings_.contactMargin);
+  }
+  std::vector<uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    return boxes[a].min.x < boxes[b].min.x || (boxes[a].min.x == boxes[b].min.x && a < b);
+  });
+  auto active = [&](const RigidBody& b) {
+    return (b.type == BodyType::Dynamic && b.awake) ||
+           (b.type == BodyType::Kinematic &&
+            (glm::dot(b.linearVelocity, b.linearVelocity) > 0.0f ||
+             glm::dot(b.angularVelocity, b.angularVelocity) > 0.0f));
+  };
+  std::vector<std::pair<uint32_t, uint32_t>> pairs;
+  for (size_t k = 0; k < n; ++k) {
+    uint32_t i = order[k];
+    for (size_t m = k + 1; m < n && boxes[order[m]].min.x <= boxes[i].max.x; ++m) {
+      uint32_t j = order[m];
+      const Aabb &a = boxes[i], &b = boxes[j];
+      if (a.min.y > b.max.y || b.min.y > a.max.y || a.min.z > b.max.z || b.min.z > a.max.z)
+        continue;
+      const RigidBody &bi = bodies_[i], &bj = bodies_[j];
+      if (!active(bi) && !active(bj)) continue;
+      if (bi.type != BodyType::Dynamic && bj.type != BodyType::Dynamic) continue;
+      pairs.push_back(std::minmax(i, j));
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  stats_.bodyPairs = uint32_t(pairs.size());
+
+  auto sampleAgainst = [&](uint32_t ia, uint32_t ib, float margin) {
+    const RigidBody &a = bodies_[ia], &b = bodies_[ib];
+    Aabb box = expand(b.worldBounds(), margin);
+    const Shape& shape = *b.shape;
+    RigidContact c;
+    c.a = ia;
+    c.b = ib;
+    c.staticFriction = combineFriction(a.staticFriction, b.staticFriction);
+    c.dynamicFriction = combineFriction(a.dynamicFriction, b.dynamicFriction);
+    c.restitution = std::max(a.restitution, b.restitution);
+    for (const Sphere& s : a.samples) {
+      glm::vec3 w = a.toWorld(s.center);
+      if (w.x + s.radius < box.min.x || w.x - s.radius > box.max.x || w.y + s.radius < box.min.y ||
+          w.y - s.radius > box.max.y || w.z + s.radius < box.min.z || w.z - s.radius > box.max.z)
+        continue;
+      glm::vec3 p = b.worldToShape(w);
+      ClosestPoint cp;
+      if (!nearestWithin(shape, p, s.radius + margin, &cp, nullptr)) continue;
+      c.sampleLocal = s.center;
+      c.sampleRadius = s.radius;
+      c.anchor = cp.point - b.localCenter;
+      c.normal = cp.normal;
+      bodyContacts_.push_back(c);
+    }
+  };
+  for (auto [i, j] : pairs) {
+    RigidBody &bi = bodies_[i], &bj = bodies_[j];
+    // A sleeping body touched by one that is really moving wakes up (its island follows).
+    auto moving = [&](const RigidBody& b) {
+      return (b.type == BodyType::Dynamic && b.awake && b.sleepTime == 0.0f) ||
+             (b.type == BodyType::Kinematic && active(b));
+    };
+    if (bi.type == BodyType::Dynamic && !bi.awake && moving(bj)) bi.awake = true;
+    if (bj.type == BodyType::Dynamic && !bj.awake && moving(bi)) bj.awake = true;
+    float margin = settings_.contactMargin + travel[i] + travel[j];
+    sampleAgainst(i, j, margin);
+    sampleAgainst(j, i, margin);
+  }
+  if (settings_.groundPlane) {
+    const glm::vec3 gn = settings_.groundNormal;
+    for (uint32_t i = 0; i < n; ++i) {
+      const RigidBody& b = bodies_[i];
+      if (!b.movable()) continue;
+      float margin = settings_.contactMargin + travel[i];
+      RigidContact c;
+      c.a = i;
+      c.b = kGround;
+      c.normal = gn;
+      c.staticFriction = combineFriction(b.staticFriction, settings_.groundStaticFriction);
+      c.dynamicFriction = combineFriction(b.dynamicFriction, settings_.groundDynamicFriction);
+      c.restitution = std::max(b.restitution, settings_.groundRestitution);
+      for (uint32_t k = 0; k < b.cornerCount; ++k) {
+        const Sphere& s = b.samples[k];
+        float height = glm::dot(gn, b.toWorld(s.center)) - settings_.groundHeight - s.radius;
+        if (height >= margin) continue;
+        c.sampleLocal = s.center;
+        c.sampleRadius = s.radius;
+        bodyContacts_.push_back(c);
+      }
+    }
+  }
+  stats_.rigidContacts = uint32_t(bodyContacts_.size());
+}
+
+void PhysicsWorld::detectParticleContacts(float dt) {
+  particleContacts_.clear();
+  for (uint32_t ci = 0; ci < cloths_.size(); ++ci) {
+    Cloth& cloth = cloths_[ci];
+    const Particles& ps = cloth.particles;
+    Aabb clothBox;
+    float maxSpeed = 0.0f;
+    for (size_t i = 0; i < ps.size(); ++i) {
+      clothBox.grow(ps.position[i]);
+      maxSpeed = std::max(maxSpeed, glm::length(ps.velocity[i]));
+    }
+    clothBox = expand(clothBox, cloth.radius + settings_.contactMargin + maxSpeed * dt);
+    // Bodies and colliders near the cloth at all, with their own travel bound.
+    std::vector<uint32_t> nearBodies;
+    std::vector<float> bodyTravel(bodies_.size(), 0.0f);
+    for (uint32_t bi = 0; bi < bodies_.size(); ++bi) {
+      const RigidBody& b = bodies_[bi];
+      if (b.type != BodyType::Static)
+        bodyTravel[bi] =
+            (glm::length(b.linearVelocity) + glm::length(b.angularVelocity) * b.boundingRadius) *
+            dt;
+      if (expand(b.worldBounds(), bodyTravel[bi]).overlaps(clothBox)) nearBodies.push_back(bi);
+    }
+    std::vector<uint32_t> nearColliders;
+    for (uint32_t k = 0; k < colliders_.size(); ++k)
+      if (expand(colliders_[k].shape->bounds(), colliders_[k].maxSurfaceSpeed * dt)
+              .overlaps(clothBox))
+        nearColliders.push_back(k);
+
+    for (uint32_t i = 0; i < ps.size(); ++i) {
+      glm::vec3 x = ps.position[i];
+      float reach = cloth.radius + settings_.contactMargin + glm::length(ps.velocity[i]) * dt;
+      ParticleContact c;
+      c.cloth = ci;
+      c.particle = i;
+      if (settings_.groundPlane &&
+          glm::dot(settings_.groundNormal, x) - settings_.groundHeight < reach) {
+        c.kind = ParticleContact::Kind::Ground;
+        c.normal = settings_.groundNormal;
+        c.staticFriction = combineFriction(cloth.staticFriction, settings_.groundStaticFriction);
+        c.dynamicFriction = combineFriction(cloth.dynamicFriction, settings_.groundDynamicFriction);
+        particleContacts_.push_back(c);
+      }
+      for (uint32_t bi : nearBodies) {
+        RigidBody& b = bodies_[bi];
+        float limit = reach + bodyTravel[bi];
+        if (!expand(b.worldBounds(), limit).contains(x)) continue;
+        ClosestPoint cp;
+        if (!nearestWithin(*b.shape, b.worldToShape(x), limit, &cp, nullptr)) continue;
+        c.kind = ParticleContact::Kind::Body;
+        c.index = bi;
+        c.anchor = cp.point - b.localCenter;
+        c.normal = cp.normal;
+        c.staticFriction = combineFriction(cloth.staticFriction, b.staticFriction);
+        c.dynamicFriction = combineFriction(cloth.dynamicFriction, b.dynamicFriction);
+        particleContacts_.push_back(c);
+        if (b.type == BodyType::Dynamic && !b.awake &&
+            glm::length(ps.velocity[i]) > settings_.sleepLinearSpeed)
+          b.awake = true;
+      }
+      for (uint32_t k : nearColliders) {
+        const DeformingCollider& dc = colliders_[k];
+        float limit = reach + dc.maxSurfaceSpeed * dt;
+        ClosestPoint cp;
+        uint32_t prim = 0;
+        if (!nearestWithin(*dc.shape, x, limit, &cp, &prim)) continue;
+        c.kind = ParticleContact::Kind::Deforming;
+        c.index = k;
+        c.anchor = cp.point;
+        c.normal = cp.normal;
+        c.surfaceVelocity = dc.surfaceVelocity(prim, cp.point, cp.normal);
+        c.staticFriction = combineFriction(cloth.staticFriction, dc.staticFriction);
+        c.dynamicFriction = combineFriction(cloth.dynamicFriction, dc.dynamicFriction);
+        particleContacts_.push_back(c);
+      }
+    }
+  }
+  stats_.particleContacts = uint32_t(particleContacts_.size());
+}
+
+// Müller et al. 2020, Algorithm 2, lines 4-12 (with the gyroscopic term of eq. 15).
+void PhysicsWorld::integrateBodies(float h) {
+  for (RigidBody& b : bodies_) {
+    b.previousPosition = b.position;
+    b.previousOrientation = b.orientation;
+    if (b.type == BodyType::Static) continue;
+    if (b.type == BodyType::Dynamic) {
+      if (!b.awake) continue;
+      b.linearVelocity += h * settings_.gravity;
+      b.linearVelocity *= 1.0f / (1.0f + h * b.linearDamping);
+      b.linearVelocity = clampLength(b.linearVelocity, settings_.maxLinearSpeed);
+      glm::mat3 r = glm::mat3_cast(b.orientation);
+      glm::mat3 inertia = r * b.inertiaLocal * glm::transpose(r);
+      glm::mat3 invInertia = r * b.inverseInertiaLocal * glm::transpose(r);
+      glm::vec3 w = b.angularVelocity;
+      w += h * (invInertia * -glm::cross(w, inertia * w));
+      w *= 1.0f / (1.0f + h * b.angularDamping);
+      b.angularVelocity = clampLength(w, settings_.maxAngularSpeed);
+    }
+    b.position += h * b.linearVelocity;
+    glm::vec3 w = b.angularVelocity;
+    glm::quat dq(0.0f, w.x, w.y, w.z);
+    b.orientation = glm::normalize(b.orientation + (0.5f * h) * (dq * b.orientation));
+  }
+}
+
+void PhysicsWorld::solveBodyContacts(float h) {
+  (void)h;  // contacts are hard (zero compliance): alpha / h^2 vanishes
+  const glm::vec3 gn = settings_.groundNormal;
+  for (RigidContact& c : bodyContacts_) {
+    c.lambda = 0.0f;
+    RigidBody& a = bodies_[c.a];
+    RigidBody* b = c.b == kGround ? nullptr : &bodies_[c.b];
+    if (!a.movable() && !(b && b->movable())) continue;
+    glm::vec3 n = b ? b->orientation * c.normal : gn;
+    glm::vec3 p1 = a.toWorld(c.sampleLocal) - c.sampleRadius * n;
+    glm::vec3 p2 = b ? b->toWorld(c.anchor) : p1 - (glm::dot(gn, p1) - settings_.groundHeight) * gn;
+    float d = glm::dot(p2 - p1, n);
+    if (!(d > 0.0f)) continue;
+    glm::vec3 rA = p1 - a.position, rB = b ? p2 - b->position : glm::vec3(0.0f);
+    glm::mat3 iA = a.inverseInertiaWorld(), iB = b ? b->inverseInertiaWorld() : glm::mat3(0.0f);
+    c.vnBefore = glm::dot(n, pointVelocity(a, rA) - (b ? pointVelocity(*b, rB) : glm::vec3(0.0f)));
+    float wA = generalizedInverseMass(a, iA, rA, n);
+    float wB = b ? generalizedInverseMass(*b, iB, rB, n) : 0.0f;
+    if (!(wA + wB > 0.0f)) continue;
+    float lambda = d / (wA + wB);
+    applyPositionImpulse(a, iA, rA, lambda * n);
+    if (b) applyPositionImpulse(*b, iB, rB, -lambda * n);
+    c.lambda = lambda;
+    c.touched = true;
+    c.n = n;
+    c.rA = rA;
+    c.rB = rB;
+    // Static friction (section 3.5): undo the relative tangential motion of the contact points
+    // over the substep while the needed multiplier stays within the friction cone.
+    glm::vec3 localA = glm::conjugate(a.orientation) * rA;
+    glm::vec3 movedA = (a.position + a.orientation * localA) -
+                       (a.previousPosition + a.previousOrientation * localA);
+    glm::vec3 movedB(0.0f);
+    if (b) {
+      glm::vec3 localB = glm::conjugate(b->orientation) * rB;
+      movedB = (b->position + b->orientation * localB) -
+               (b->previousPosition + b->previousOrientation * localB);
+    }
+    glm::vec3 dp = movedA - movedB;
+    glm::vec3 dpt = dp - glm::dot(dp, n) * n;
+    float len = glm::length(dpt);
+    if (len <= 1e-9f) continue;
+    glm::vec3 t = dpt / len;
+    float wtA = generalizedInverseMass(a, iA, rA, t);
+    float wtB = b ? generalizedInverseMass(*b, iB, rB, t) : 0.0f;
+    float lambdaT = len / (wtA + wtB);
+    if (lambdaT < c.staticFriction * lambda) {
+      applyPositionImpulse(a, iA, rA, -lambdaT * t);
+      if (b) applyPositionImpulse(*b, iB, rB, lambdaT * t);
+    }
+  }
+}
+
+void PhysicsWorld::solveParticleContacts(float h, float remaining) {
+  const glm::vec3 gn = settings_.groundNormal;
+  for (const ParticleContact& c : particleContacts_) {
+    Cloth& cloth = cloths_[c.cloth];
+    Particles& ps = cloth.particles;
+    const float wP = ps.inverseMass[c.particle];
+    glm::vec3& x = ps.position[c.particle];
+    RigidBody* body = c.kind == ParticleContact::Kind::Body ? &bodies_[c.index] : nullptr;
+    glm::vec3 n, surface, surfaceMoved;
+    if (c.kind == ParticleContact::Kind::Ground) {
+      n = gn;
+      surface = x - (glm::dot(gn, x) - settings_.groundHeight) * gn;
+      surfaceMoved = glm::vec3(0.0f);
+    } else if (body) {
+      n = body->orientation * c.normal;
+      surface = body->toWorld(c.anchor);
+      surfaceMoved = surface - (body->previousPosition + body->previousOrientation * c.anchor);
+    } else {
+      // The deforming surface moves linearly to where it is at the end of the step.
+      n = c.normal;
+      surface = c.anchor - remaining * c.surfaceVelocity;
+      surfaceMoved = h * c.surfaceVelocity;
+    }
+    float d = cloth.radius - glm::dot(x - surface, n);
+    if (!(d > 0.0f)) continue;
+    glm::vec3 r = body ? surface - body->position : glm::vec3(0.0f);
+    glm::mat3 iB = body ? body->inverseInertiaWorld() : glm::mat3(0.0f);
+    float wB = body ? generalizedInverseMass(*body, iB, r, n) : 0.0f;
+    if (!(wP + wB > 0.0f)) continue;
+    float lambda = d / (wP + wB);
+    x += (wP * lambda) * n;
+    if (body) applyPositionImpulse(*body, iB, r, -lambda * n);
+    // Friction relative to the surface's own motion over the substep (Macklin et al. 2014,
+    // eq. 24-25): static below mu_s d, else kinetic, capped at the whole tangential slip.
+    glm::vec3 rel = (x - ps.previous[c.particle]) - surfaceMoved;
+    glm::vec3 relT = rel - glm::dot(rel, n) * n;
+    float len = glm::length(relT);
+    if (len <= 1e-12f) continue;
+    glm::vec3 corr =
+        len < c.staticFriction * d ? relT : relT * std::min(c.dynamicFriction * d / len, 1.0f);
+    glm::vec3 t = relT / len;
+    float wT = wP + (body ? generalizedInverseMass(*body, iB, r, t) : 0.0f);
+    glm::vec3 impulse = corr / wT;
+    x -= wP * impulse;
+    if (body) applyPositionImpulse(*body, iB, r, impulse);
+  }
+}
+
+// Algorithm 2, lines 15-19: velocities from the pose change over the substep.
+void PhysicsWorld::updateBodyVelocities(float h) {
+  const float invH = 1.0f / h;
+  for (RigidBody& b : bodies_) {
+    if (!b.movable()) continue;
+    b.linearVelocity =
+        clampLength((b.position - b.previousPosition) * invH, settings_.maxLinearSpeed);
+    glm::quat dq = b.orientation * glm::conjugate(b.previousOrientation);
+    glm::vec3 w = 2.0f * invH * glm::vec3(dq.x, dq.y, dq.z);
+    b.angularVelocity = clampLength(dq.w >= 0.0f ? w : -w, settings_.maxAngularSpeed);
+  }
+}
+
+// Section 3.6: dynamic friction and restitution on contacts active in this substep. Friction is
+// capped on the impulse (mu lambda / h, the normal impulse of the position solve) and turned into
+// a velocity change through the tangential effective mass, so contacts that share a load (the
+// corners of a resting face) share its friction too.
+void PhysicsWorld::solveBodyVelocities(float h) {
+  const float restThreshold = 2.0f * glm::length(settings_.gravity) * h;
+  for (RigidContact& c : bodyContacts_) {
+    if (!(c.lambda > 0.0f)) continue;
+    RigidBody& a = bodies_[c.a];
+    RigidBody* b = c.b == kGround ? nullptr : &bodies_[c.b];
+    glm::mat3 iA = a.inverseInertiaWorld(), iB = b ? b->inverseInertiaWorld() : glm::mat3(0.0f);
+    auto effective = [&](glm::vec3 dir) {
+      return generalizedInverseMass(a, iA, c.rA, dir) +
+             (b ? generalizedInverseMass(*b, iB, c.rB, dir) : 0.0f);
+    };
+    auto apply = [&](glm::vec3 p) {
+      applyVelocityImpulse(a, iA, c.rA, p);
+      if (b) applyVelocityImpulse(*b, iB, c.rB, -p);
+    };
+    auto relative = [&] {
+      return pointVelocity(a, c.rA) - (b ? pointVelocity(*b, c.rB) : glm::vec3(0.0f));
+    };
+    const glm::vec3 n = c.n;
+    glm::vec3 v = relative();
+    glm::vec3 vt = v - glm::dot(n, v) * n;
+    float vtl = glm::length(vt);
+    if (vtl > 1e-9f) {
+      glm::vec3 t = vt / vtl;
+      float w = effective(t);
+      if (w > 0.0f) apply(-t * std::min(c.dynamicFriction * c.lambda / h, vtl / w));
+    }
+    float e = std::abs(c.vnBefore) <= restThreshold ? 0.0f : c.restitution;
+    float vn = glm::dot(n, relative());
+    float dvn = -vn + std::max(-e * c.vnBefore, 0.0f);
+    float w = effective(n);
+    if (w > 0.0f && dvn != 0.0f) apply(n * (dvn / w));
+  }
+}
+
+void PhysicsWorld::updateSleep(float dt) {
+  const size_t n = bodies_.size();
+  const float lin2 = settings_.sleepLinearSpeed * settings_.sleepLinearSpeed;
+  const float ang2 = settings_.sleepAngularSpeed * settings_.sleepAngularSpeed;
+  for (RigidBody& b : bodies_) {
+    if (b.type != BodyType::Dynamic || !b.awake) continue;
+    // Last line of defence: a state that went non-finite restarts at rest where it was.
+    if (!finite(b.position) || !std::isfinite(b.orientation.w) || !finite(b.linearVelocity) ||
+        !finite(b.angularVelocity)) {
+      b.position = finite(b.previousPosition) ? b.previousPosition : glm::vec3(0.0f);
+      b.orientation = glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+      b.linearVelocity = b.angularVelocity = glm::vec3(0.0f);
+    }
+    bool slow = glm::dot(b.linearVelocity, b.linearVelocity) < lin2 &&
+                glm::dot(b.angularVelocity, b.angularVelocity) < ang2;
+    b.sleepTime = b.allowSleep && slow ? b.sleepTime + dt : 0.0f;
+  }
+  // Islands of touching dynamic bodies (union-find, smallest index as root: deterministic).
+  std::vector<uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto find = [&](uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (const RigidContact& c : bodyContacts_) {
+    if (!c.touched || c.b == kGround) continue;
+    if (bodies_[c.a].type != BodyType::Dynamic || bodies_[c.b].type != BodyType::Dynamic) continue;
+    uint32_t ra = find(c.a), rb = find(c.b);
+    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+  }
+  std::vector<float> minSleep(n, INFINITY);
+  std::vector<uint8_t> hasAwake(n, 0), hasAsleep(n, 0);
+  for (uint32_t i = 0; i < n; ++i) {
+    const RigidBody& b = bodies_[i];
+    if (b.type != BodyType::Dynamic) continue;
+    uint32_t r = find(i);
+    if (b.awake) {
+      hasAwake[r] = 1;
+      minSleep[r] = std::min(minSleep[r], b.sleepTime);
+    } else {
+      hasAsleep[r] = 1;
+    }
+  }
+  uint32_t awake = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    RigidBody& b = bodies_[i];
+    if (b.type != BodyType::Dynamic) continue;
+    uint32_t r = find(i);
+    if (hasAwake[r] && minSleep[r] >= settings_.timeToSleep) {
+      b.awake = false;
+      b.linearVelocity = b.angularVelocity = glm::vec3(0.0f);
+    } else if (hasAwake[r] && hasAsleep[r] && !b.awake) {
+      b.awake = true;
+      b.sleepTime = 0.0f;
+    }
+    awake += b.awake ? 1 : 0;
+  }
+  stats_.awakeBodies = awake;
+}
+
+uint64_t PhysicsWorld::stateHash() const {
+  uint64_t h = fnv1a(nullptr, 0);
+  for (const RigidBody& b : bodies_) {
+    h = fnv1a(&b.position, sizeof(b.position), h);
+    h = fnv1a(&b.orientation, sizeof(b.orientation), h);
+    h = fnv1a(&b.linearVelocity, sizeof(b.linearVelocity), h);
+    h = fnv1a(&b.angularVelocity, sizeof(b.angularVelocity), h);
+  }
+  for (const Cloth& c : cloths_) {
+    h = fnv1a(c.particles.position.data(), c.particles.position.size() * sizeof(glm::vec3), h);
+    h = fnv1a(c.particles.velocity.data(), c.particles.velocity.size() * sizeof(glm::vec3), h);
+  }
+  for (const DeformingCollider& c : colliders_)
+    h = fnv1a(c.spheres.data(), c.spheres.size() * sizeof(Sphere), h);
+  return h;
+}
+
+double PhysicsWorld::kineticEnergy() const {
+  double e = 0.0;
+  for (const RigidBody& b : bodies_) {
+    if (b.type != BodyType::Dynamic) continue;
+    glm::mat3 r = glm::mat3_cast(b.orientation);
+    glm::vec3 wl = glm::transpose(r) * b.angularVelocity;
+    e += 0.5 * double(b.mass) * double(glm::dot(b.linearVelocity, b.linearVelocity));
+    e += 0.5 * double(glm::dot(wl, b.inertiaLocal * wl));
+  }
+  for (const Cloth& c : cloths_)
+    for (size_t i = 0; i < c.particles.size(); ++i)
+      if (c.particles.inverseMass[i] > 0.0f)
+        e += 0.5 * double(c.mass[i]) *
+             double(glm::dot(c.particles.velocity[i], c.particles.velocity[i]));
+  return e;
+}
+
+double PhysicsWorld::potentialEnergy() const {
+  double e = 0.0;
+  for (const RigidBody& b : bodies_)
+    if (b.type == BodyType::Dynamic)
+      e -= double(b.mass) * double(glm::dot(settings_.gravity, b.position));
+  for (const Cloth& c : cloths_)
+    for (size_t i = 0; i < c.particles.size(); ++i)
+      if (c.particles.inverseMass[i] > 0.0f)
+        e -= double(c.mass[i]) * double(glm::dot(settings_.gravity, c.particles.position[i]));
+  return e;
+}
+
+}  // namespace spheremesh

@@ -1,0 +1,263 @@
+// Rigid bodies with sphere-mesh shapes in a PhysicsWorld: resting on the ground and on static
+// sphere-mesh scenery, bounce, friction, stacking that settles and sleeps, kinematic pushing,
+// tunnelling at speed, bad input, and a soak with bounded energy.
+
+#include <cmath>
+#include <memory>
+
+#include <gtest/gtest.h>
+#include <glm/gtc/quaternion.hpp>
+
+#include "spheremesh/error.h"
+#include "spheremesh/physics_world.h"
+
+namespace sm = spheremesh;
+
+namespace {
+
+std::shared_ptr<const sm::Shape> sphere(float r) {
+  sm::SphereMesh m;
+  m.spheres = {{{0, 0, 0}, r}};
+  return std::make_shared<const sm::Shape>(m);
+}
+
+std::shared_ptr<const sm::Shape> capsule(float length, float r) {
+  sm::SphereMesh m;
+  m.spheres = {{{-0.5f * length, 0, 0}, r}, {{0.5f * length, 0, 0}, r}};
+  m.segments = {{0, 1}};
+  return std::make_shared<const sm::Shape>(m);
+}
+
+// Rectangle a (x) by b (z) in the plane y = 0 swept by radius r: a box-like slab 2r thick.
+std::shared_ptr<const sm::Shape> slab(float a, float b, float r) {
+  sm::SphereMesh m;
+  m.spheres = {{{-a / 2, 0, -b / 2}, r},
+               {{a / 2, 0, -b / 2}, r},
+               {{a / 2, 0, b / 2}, r},
+               {{-a / 2, 0, b / 2}, r}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return std::make_shared<const sm::Shape>(m);
+}
+
+bool finite(glm::vec3 v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+sm::BodyId drop(sm::PhysicsWorld& w, std::shared_ptr<const sm::Shape> s, glm::vec3 p,
+                float restitution = 0.0f) {
+  sm::BodyDef d;
+  d.shape = std::move(s);
+  d.position = p;
+  d.restitution = restitution;
+  return w.createBody(d);
+}
+
+}  // namespace
+
+TEST(RigidBody, SphereComesToRestOnTheGroundAndSleeps) {
+  sm::PhysicsWorld w;
+  sm::BodyId b = drop(w, sphere(0.25f), {0, 1, 0});
+  for (int i = 0; i < 180; ++i) w.step();
+  EXPECT_NEAR(w.body(b).position.y, 0.25f, 0.005f);
+  EXPECT_LT(glm::length(w.body(b).linearVelocity), 0.05f);
+  EXPECT_FALSE(w.body(b).awake);
+}
+
+TEST(RigidBody, RestitutionBouncesToAboutESquaredTheHeight) {
+  auto peakAfterFirstBounce = [](float e) {
+    sm::PhysicsWorld w;
+    sm::BodyId b = drop(w, sphere(0.1f), {0, 1.1f, 0}, e);
+    bool bounced = false;
+    float peak = 0.0f;
+    for (int i = 0; i < 120; ++i) {
+      w.step();
+      if (w.body(b).linearVelocity.y > 0.1f) bounced = true;
+      if (bounced) peak = std::max(peak, w.body(b).position.y - 0.1f);
+    }
+    return peak;
+  };
+  EXPECT_NEAR(peakAfterFirstBounce(0.8f), 0.64f, 0.06f);
+  EXPECT_LT(peakAfterFirstBounce(0.0f), 0.01f);
+}
+
+TEST(RigidBody, FrictionStopsASlidingSlabAtTheCoulombDistance) {
+  sm::WorldSettings s;
+  s.groundDynamicFriction = 0.4f;
+  sm::PhysicsWorld w(s);
+  sm::BodyDef d;
+  d.shape = slab(0.4f, 0.4f, 0.05f);
+  d.position = {0, 0.05f, 0};
+  d.dynamicFriction = 0.4f;
+  d.linearVelocity = {3, 0, 0};
+  sm::BodyId b = w.createBody(d);
+  for (int i = 0; i < 180; ++i) w.step();
+  float mu = 0.4f;  // sqrt(0.4 * 0.4)
+  float expected = 3.0f * 3.0f / (2.0f * mu * 9.81f);
+  EXPECT_NEAR(w.body(b).position.x, expected, 0.1f * expected);
+  EXPECT_LT(std::abs(w.body(b).linearVelocity.x), 0.05f);
+
+  sm::PhysicsWorld slippery([] {
+    sm::WorldSettings s0;
+    s0.groundDynamicFriction = 0.0f;
+    s0.groundStaticFriction = 0.0f;
+    return s0;
+  }());
+  sm::BodyId c = slippery.createBody(d);
+  for (int i = 0; i < 60; ++i) slippery.step();
+  EXPECT_NEAR(slippery.body(c).linearVelocity.x, 3.0f, 0.05f);
+}
+
+TEST(RigidBody, StackOfSlabsSettlesAndSleeps) {
+  sm::PhysicsWorld w;
+  auto s = slab(0.6f, 0.6f, 0.05f);
+  sm::BodyId ids[4];
+  for (int i = 0; i < 4; ++i) ids[i] = drop(w, s, {0.01f * i, 0.06f + 0.12f * i, 0});
+  for (int i = 0; i < 300; ++i) w.step();
+  for (int i = 0; i < 4; ++i) {
+    const sm::RigidBody& b = w.body(ids[i]);
+    EXPECT_NEAR(b.position.y, 0.05f + 0.1f * i, 0.01f) << "slab " << i;
+    EXPECT_LT(glm::length(b.linearVelocity), 0.05f) << "slab " << i;
+    EXPECT_FALSE(b.awake) << "slab " << i;
+  }
+}
+
+TEST(RigidBody, CapsuleRestsOnStaticSphereMeshScenery) {
+  sm::PhysicsWorld w;
+  sm::BodyDef table;
+  table.type = sm::BodyType::Static;
+  table.shape = slab(2.0f, 2.0f, 0.1f);
+  table.position = {0, 0.5f, 0};
+  w.createBody(table);
+  sm::BodyId b = drop(w, capsule(0.5f, 0.1f), {0.2f, 1.2f, 0.1f});
+  for (int i = 0; i < 240; ++i) w.step();
+  EXPECT_NEAR(w.body(b).position.y, 0.5f + 0.1f + 0.1f, 0.01f);
+  EXPECT_LT(glm::length(w.body(b).linearVelocity), 0.05f);
+}
+
+TEST(RigidBody, SleepingBodyWakesWhenHit) {
+  sm::PhysicsWorld w;
+  sm::BodyId a = drop(w, sphere(0.2f), {0, 0.2f, 0});
+  for (int i = 0; i < 60; ++i) w.step();
+  ASSERT_FALSE(w.body(a).awake);
+  sm::BodyDef d;
+  d.shape = sphere(0.2f);
+  d.position = {-1.0f, 0.2f, 0};
+  d.linearVelocity = {4, 0, 0};
+  w.createBody(d);
+  for (int i = 0; i < 30; ++i) w.step();
+  EXPECT_GT(w.body(a).position.x, 0.05f);
+}
+
+TEST(RigidBody, KinematicBodyPushesADynamicOne) {
+  sm::PhysicsWorld w;
+  sm::BodyDef k;
+  k.type = sm::BodyType::Kinematic;
+  k.shape = sphere(0.3f);
+  k.position = {-1.0f, 0.3f, 0};
+  k.linearVelocity = {1, 0, 0};
+  sm::BodyId kid = w.createBody(k);
+  sm::BodyId b = drop(w, sphere(0.2f), {0, 0.2f, 0});
+  for (int i = 0; i < 90; ++i) w.step();
+  EXPECT_NEAR(w.body(kid).position.x, 0.5f, 1e-3f);
+  EXPECT_GT(w.body(b).position.x, w.body(kid).position.x + 0.45f);
+}
+
+TEST(RigidBody, FastBodyDoesNotTunnelThroughAThinSlabAtTheSpeedCap) {
+  sm::WorldSettings s;
+  s.groundPlane = false;
+  s.gravity = {0, 0, 0};
+  sm::PhysicsWorld w(s);
+  sm::BodyDef wall;
+  wall.type = sm::BodyType::Static;
+  wall.shape = slab(2.0f, 2.0f, 0.01f);  // 2 cm thick
+  w.createBody(wall);
+  sm::BodyDef d;
+  d.shape = sphere(0.05f);
+  d.position = {0.1f, 1.0f, 0.0f};
+  d.linearVelocity = {0, -s.maxLinearSpeed, 0};
+  sm::BodyId b = w.createBody(d);
+  for (int i = 0; i < 30; ++i) w.step();
+  EXPECT_GT(w.body(b).position.y, 0.0f);
+  EXPECT_TRUE(finite(w.body(b).position));
+}
+
+TEST(RigidBody, BadDefinitionsAreRejected) {
+  sm::PhysicsWorld w;
+  sm::BodyDef d;
+  EXPECT_THROW(w.createBody(d), sm::Error);  // no shape
+  d.shape = sphere(0.1f);
+  d.density = 0.0f;
+  EXPECT_THROW(w.createBody(d), sm::Error);
+  d.density = -5.0f;
+  EXPECT_THROW(w.createBody(d), sm::Error);
+  d.density = 1000.0f;
+  d.position = {NAN, 0, 0};
+  EXPECT_THROW(w.createBody(d), sm::Error);
+  d.position = {0, 0, 0};
+  d.restitution = 2.0f;
+  EXPECT_THROW(w.createBody(d), sm::Error);
+  d.restitution = 0.0f;
+  d.shape = sphere(0.0f);  // a point: zero volume, zero mass
+  EXPECT_THROW(w.createBody(d), sm::Error);
+  d.type = sm::BodyType::Static;  // static bodies need no mass
+  EXPECT_NO_THROW(w.createBody(d));
+  EXPECT_THROW(sm::Shape(sm::SphereMesh{}), sm::Error);  // an empty sphere-mesh
+}
+
+TEST(RigidBody, BadTimeStepsAreRejectedOrCapped) {
+  sm::WorldSettings s;
+  s.timeStep = 0.0f;
+  EXPECT_THROW(sm::PhysicsWorld{s}, sm::Error);
+  s.timeStep = NAN;
+  EXPECT_THROW(sm::PhysicsWorld{s}, sm::Error);
+  s = {};
+  s.substeps = 0;
+  EXPECT_THROW(sm::PhysicsWorld{s}, sm::Error);
+  sm::PhysicsWorld w;
+  sm::BodyId b = drop(w, sphere(0.2f), {0, 1, 0});
+  EXPECT_THROW(w.update(NAN), sm::Error);
+  EXPECT_THROW(w.update(-1.0f), sm::Error);
+  EXPECT_EQ(w.update(1e9f), w.settings().maxStepsPerUpdate);
+  EXPECT_EQ(w.update(0.5f / 60.0f), 0);
+  EXPECT_EQ(w.update(0.5f / 60.0f), 1);
+  EXPECT_TRUE(finite(w.body(b).position));
+}
+
+TEST(RigidBody, SoakOfTumblingBodiesStaysFiniteWithBoundedEnergy) {
+  sm::PhysicsWorld w;
+  sm::BodyDef scenery;
+  scenery.type = sm::BodyType::Static;
+  scenery.shape = capsule(3.0f, 0.3f);
+  scenery.position = {0, 0.3f, 0};
+  w.createBody(scenery);
+  std::shared_ptr<const sm::Shape> shapes[3] = {sphere(0.15f), capsule(0.4f, 0.1f),
+                                                slab(0.3f, 0.2f, 0.05f)};
+  for (int i = 0; i < 24; ++i) {
+    sm::BodyDef d;
+    d.shape = shapes[i % 3];
+    d.position = {-1.0f + 0.09f * i, 1.0f + 0.35f * i, 0.07f * (i % 5) - 0.14f};
+    d.orientation = glm::angleAxis(0.7f * i, glm::normalize(glm::vec3(1, 2, 3)));
+    d.angularVelocity = {0.3f * (i % 4), 1.0f, 0.0f};
+    d.restitution = 0.2f;
+    w.createBody(d);
+  }
+  double e0 = w.kineticEnergy() + w.potentialEnergy();
+  double lowest = 1e30;
+  for (int i = 0; i < 3000; ++i) {
+    w.step();
+    double e = w.kineticEnergy() + w.potentialEnergy();
+    ASSERT_TRUE(std::isfinite(e)) << "step " << i;
+    ASSERT_LE(e, e0 + 1.0) << "energy grew at step " << i;
+    lowest = std::min(lowest, e);
+  }
+  for (size_t i = 0; i < w.bodyCount(); ++i) {
+    const sm::RigidBody& b = w.body({uint32_t(i)});
+    EXPECT_TRUE(finite(b.position));
+    EXPECT_GT(b.position.y, 0.0f);
+  }
+  // Spheres and capsules may still roll (there is no rolling resistance); slabs cannot.
+  for (size_t i = 1; i < w.bodyCount(); i += 3) {
+    const sm::RigidBody& b = w.body({uint32_t(i + 2)});
+    EXPECT_LT(glm::length(b.linearVelocity), 0.05f) << "slab " << i + 2;
+  }
+}
