@@ -182,10 +182,18 @@ std::vector<std::pair<uint32_t, uint32_t>> candidatePairs(const Model& m) {
   for (const Elem& e : m.elems)
     for (int a = 0; a < e.n; ++a)
       for (int b = a + 1; b < e.n; ++b) pairs.push_back(std::minmax(e.v[a], e.v[b]));
-  for (uint32_t a = 0; a < m.spheres.size(); ++a)
-    for (uint32_t b = a + 1; b < m.spheres.size(); ++b)
-      if (glm::length(dvec3(m.spheres[a]) - dvec3(m.spheres[b])) < m.spheres[a].w + m.spheres[b].w)
-        pairs.push_back({a, b});
+  // Overlapping spheres not joined by an element: each sphere's four nearest overlapping ones
+  // (all of them would be quadratic on a fine start where everything overlaps).
+  for (uint32_t a = 0; a < m.spheres.size(); ++a) {
+    std::vector<std::pair<double, uint32_t>> near;
+    for (uint32_t b = 0; b < m.spheres.size(); ++b) {
+      const double d = glm::length(dvec3(m.spheres[a]) - dvec3(m.spheres[b]));
+      if (b != a && d < m.spheres[a].w + m.spheres[b].w) near.push_back({d, b});
+    }
+    std::sort(near.begin(), near.end());
+    for (size_t k = 0; k < std::min<size_t>(4, near.size()); ++k)
+      pairs.push_back(std::minmax(a, near[k].second));
+  }
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
   return pairs;
@@ -199,6 +207,8 @@ void collapseMeasured(const Target& target, Model& model, const SearchOptions& o
   model = canonicalModel(model);
   fitModel(target, model, options.stepFit);
   uint64_t step = 0;
+  bool underBound = false;
+  int overInARow = 0;
   for (;;) {
     const size_t count = model.spheres.size();
     const bool inverse = options.maxHausdorff > 0.0;
@@ -206,9 +216,17 @@ void collapseMeasured(const Target& target, Model& model, const SearchOptions& o
     if (count <= 1) break;
     const State s = makeState(target, model, target.seed + 31 * (++step));
     if (inverse) {
+      // The error grows as spheres go, but not strictly (each step refits): once under the
+      // bound, stop at the second step in a row above it; before that, keep collapsing (a fine
+      // SQEM start can be worse than a coarser fitted model, e.g. on a capsule).
       const Score now = currentScore(s);
-      if (std::max(now.maxA, now.maxB) > options.maxHausdorff) break;
-      if (snapshots) snapshots->push_back(s.model);
+      if (std::max(now.maxA, now.maxB) > options.maxHausdorff) {
+        if (underBound && ++overInARow >= 2) break;
+      } else {
+        underBound = true;
+        overInARow = 0;
+        if (snapshots) snapshots->push_back(s.model);
+      }
     }
     // With a budget that ran out, the steps get cheaper (midpoint merges, no refit); off by
     // default, since a wall-clock test would make the result depend on the machine's load.
@@ -242,10 +260,30 @@ void collapseMeasured(const Target& target, Model& model, const SearchOptions& o
         if (value < bestValue) bestValue = value, bi = i, bj = j, bestMerged = merged;
       }
     }
-    Model best;
-    if (std::isfinite(bestValue)) best = collapseModel(s.model, bi, bj, bestMerged);
     if (!std::isfinite(bestValue)) break;
-    model = canonicalModel(best);
+    // Far above the target (or in the inverse mode), take several disjoint collapses per step,
+    // the best-ranked ones with midpoint merges: the step count then grows with the log of the
+    // sphere count instead of linearly.
+    const size_t goal = inverse ? 1 : std::max<size_t>(1, options.targetSpheres);
+    const size_t batch = std::max<size_t>(1, std::min((count - goal) / 4, count / 12));
+    Model next = s.model;
+    std::vector<char> used(count, 0);
+    auto merge = [&](uint32_t i, uint32_t j, const glm::dvec4& merged) {
+      next.spheres[i] = merged;
+      used[i] = used[j] = 1;
+      for (Elem& e : next.elems)
+        for (int k = 0; k < e.n; ++k)
+          if (e.v[k] == j) e.v[k] = i;
+    };
+    merge(bi, bj, bestMerged);
+    for (size_t r = 0, taken = 1; r < ranked.size() && taken < batch; ++r) {
+      const auto [i, j] = pairs[ranked[r].second];
+      if (used[i] || used[j]) continue;
+      merge(i, j, 0.5 * (s.model.spheres[i] + s.model.spheres[j]));
+      ++taken;
+    }
+    cleanElems(next.elems);
+    model = canonicalModel(next);
     if (!rushed) fitModel(target, model, options.stepFit);
   }
 }

@@ -98,7 +98,7 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
     // Start fine enough to be under the bound, collapse with measured cost while the sampled
     // error stays under it, then take the smallest snapshot that passes the check.
     BuildSettings fine = b;
-    fine.targetSpheres = 96;
+    fine.targetSpheres = 64;
     result.build = buildSphereMesh(mesh, fine);
     rep.startSpheres = result.build.mesh.spheres.size();
     const AssessmentResult start =
