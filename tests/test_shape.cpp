@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 #include <vector>
@@ -251,6 +252,80 @@ TEST(Shape, RandomMeshesMatchBruteForce) {
     }
     EXPECT_GT(inside, 30) << "seed " << seed;
   }
+}
+
+// Small shapes answer near points from a candidate grid, the rest through the BVH: points spread
+// densely over and just past the grid (bounds grown by a tenth of their diagonal), points on the
+// boundary (closest points, where the answer is about 0 and any pruning slip shows) and points
+// at sphere centres must all give the brute-force minimum.
+void expectDenseMatch(const Shape& shape, uint32_t seed, int count) {
+  std::mt19937 rng(seed);
+  Aabb box = shape.bounds();
+  glm::vec3 grow(0.12f * glm::length(box.extent()));
+  std::uniform_real_distribution<float> x(box.min.x - grow.x, box.max.x + grow.x),
+      y(box.min.y - grow.y, box.max.y + grow.y), z(box.min.z - grow.z, box.max.z + grow.z);
+  std::vector<glm::vec3> points;
+  for (int k = 0; k < count; ++k) points.push_back({x(rng), y(rng), z(rng)});
+  for (int k = 0; k < count / 4; ++k) points.push_back(shape.closest(points[k]).point);
+  for (const Sphere& s : shape.mesh().spheres) points.push_back(s.center);
+  int inside = 0, boundary = 0;
+  for (size_t k = 0; k < points.size(); ++k) {
+    glm::vec3 p = points[k];
+    float want = bruteDistance(shape, p);
+    EXPECT_FLOAT_EQ(shape.signedDistance(p), want) << "seed " << seed << " point " << k;
+    ShapeClosest c = shape.closest(p);
+    EXPECT_FLOAT_EQ(c.distance, want) << "seed " << seed << " point " << k;
+    EXPECT_FLOAT_EQ(signedDistance(shape.primitives()[c.primitive], p), want);
+    inside += want < 0.0f;
+    boundary += std::abs(want) <= shape.boundaryTolerance();
+  }
+  EXPECT_GT(inside, 0) << "seed " << seed;
+  EXPECT_GE(boundary, count / 8) << "seed " << seed;
+}
+
+TEST(Shape, SmallShapesMatchBruteForceDensely) {
+  for (uint32_t seed = 101; seed <= 108; ++seed)
+    expectDenseMatch(Shape(randomMesh(seed)), seed, 3000);
+}
+
+TEST(Shape, LargeShapesMatchBruteForce) {
+  // Over 256 primitives: the BVH alone.
+  Shape shape(randomMesh(7, 600));
+  ASSERT_GT(shape.primitives().size(), 256u);
+  expectDenseMatch(shape, 7, 1500);
+}
+
+TEST(Shape, FlatFarAndTinyShapesMatchBruteForce) {
+  // A flat sheet (the grid is one cell thick), a shape far from the origin (the slack grows with
+  // the coordinates' scale) and a tiny one.
+  SphereMesh flat;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) flat.spheres.push_back({{float(i), float(j), 0.0f}, 0.05f});
+  for (uint32_t i = 0; i < 2; ++i)
+    for (uint32_t j = 0; j < 2; ++j) {
+      uint32_t a = 3 * i + j;
+      flat.triangles.push_back({a, a + 3, a + 4});
+      flat.triangles.push_back({a, a + 4, a + 1});
+    }
+  expectDenseMatch(Shape(flat), 201, 2000);
+  SphereMesh far = randomMesh(202);
+  for (Sphere& s : far.spheres) s.center += glm::vec3(1000.0f, -2000.0f, 500.0f);
+  expectDenseMatch(Shape(far), 202, 1000);
+  SphereMesh tiny = randomMesh(203);
+  for (Sphere& s : tiny.spheres) s = {1e-4f * s.center, 1e-4f * s.radius};
+  expectDenseMatch(Shape(tiny), 203, 1000);
+}
+
+TEST(Shape, PointShapeAndNanQueries) {
+  SphereMesh point;
+  point.spheres = {{{1, 2, 3}, 0.0f}};
+  Shape shape(point);
+  EXPECT_FLOAT_EQ(shape.signedDistance({1, 2, 4}), 1.0f);
+  EXPECT_EQ(shape.signedDistance({1, 2, 3}), 0.0f);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  Shape small(randomMesh(9));
+  EXPECT_FALSE(std::isfinite(small.signedDistance({nan, 0, 0})));
+  EXPECT_FALSE(std::isfinite(small.closest({0, nan, 0}).distance));
 }
 
 void expectOnBoundary(const Shape& shape, glm::vec3 q, const char* what) {
