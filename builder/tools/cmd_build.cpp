@@ -19,7 +19,7 @@ const char* kHelp =
     "\n"
     "Builds a sphere-mesh from a triangle mesh by spherical-quadric (SQEM) collapse (Thiery,\n"
     "Guy, Boubekeur 2013). INPUT: OBJ, OFF, PLY, STL, glTF or GLB. OUTPUT: .sphere-mesh, .ply,\n"
-    ".gltf or .glb (by extension).\n"
+    ".gltf or .glb (by extension); a glTF output also carries INPUT as its render mesh.\n"
     "\n"
     "  -o, --output FILE   where to write the sphere-mesh (required)\n"
     "  --spheres N         stop when N spheres remain\n"
@@ -110,6 +110,8 @@ int run(const std::vector<std::string>& argv) {
   WriteOptions writeOptions;
   writeOptions.binaryPly = !parsed.has("--ascii");
   writeOptions.durationSeconds = result.report.totalMs / 1000.0;
+  // A glTF output carries the input as its render mesh, beside the collision proxy.
+  writeOptions.renderMesh = &mesh;
   writeSphereMesh(result.mesh, *output, writeOptions);
 
   const BuildReport& r = result.report;
