@@ -224,8 +224,10 @@ TEST(Shape, InvalidOrEmptyMeshThrows) {
 }
 
 TEST(Shape, RandomMeshesMatchBruteForce) {
-  for (uint32_t seed = 1; seed <= 12; ++seed) {
-    Shape shape(randomMesh(seed));
+  for (uint32_t run = 0; run < 24; ++run) {
+    // Each mesh twice: the BVH alone, then with the candidate grid.
+    const uint32_t seed = run / 2 + 1;
+    Shape shape(randomMesh(seed), {.candidateGrid = run % 2 == 1});
     std::mt19937 rng(seed * 77);
     std::vector<glm::vec3> points = probes(shape, rng, 400);
     std::vector<float> batch(points.size());
@@ -290,8 +292,9 @@ TEST(Shape, SmallShapesMatchBruteForceDensely) {
 
 TEST(Shape, LargeShapesMatchBruteForce) {
   // Over 256 primitives: the BVH alone.
-  Shape shape(randomMesh(7, 600));
+  Shape shape(randomMesh(7, 600), {.candidateGrid = true});
   ASSERT_GT(shape.primitives().size(), 256u);
+  EXPECT_FALSE(shape.hasCandidateGrid());
   expectDenseMatch(shape, 7, 1500);
 }
 
@@ -307,23 +310,23 @@ TEST(Shape, FlatFarAndTinyShapesMatchBruteForce) {
       flat.triangles.push_back({a, a + 3, a + 4});
       flat.triangles.push_back({a, a + 4, a + 1});
     }
-  expectDenseMatch(Shape(flat), 201, 2000);
+  expectDenseMatch(Shape(flat, {.candidateGrid = true}), 201, 2000);
   SphereMesh far = randomMesh(202);
   for (Sphere& s : far.spheres) s.center += glm::vec3(1000.0f, -2000.0f, 500.0f);
-  expectDenseMatch(Shape(far), 202, 1000);
+  expectDenseMatch(Shape(far, {.candidateGrid = true}), 202, 1000);
   SphereMesh tiny = randomMesh(203);
   for (Sphere& s : tiny.spheres) s = {1e-4f * s.center, 1e-4f * s.radius};
-  expectDenseMatch(Shape(tiny), 203, 1000);
+  expectDenseMatch(Shape(tiny, {.candidateGrid = true}), 203, 1000);
 }
 
 TEST(Shape, PointShapeAndNanQueries) {
   SphereMesh point;
   point.spheres = {{{1, 2, 3}, 0.0f}};
-  Shape shape(point);
+  Shape shape(point, {.candidateGrid = true});
   EXPECT_FLOAT_EQ(shape.signedDistance({1, 2, 4}), 1.0f);
   EXPECT_EQ(shape.signedDistance({1, 2, 3}), 0.0f);
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  Shape small(randomMesh(9));
+  Shape small(randomMesh(9), {.candidateGrid = true});
   EXPECT_FALSE(std::isfinite(small.signedDistance({nan, 0, 0})));
   EXPECT_FALSE(std::isfinite(small.closest({0, nan, 0}).distance));
 }

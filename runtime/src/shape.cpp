@@ -15,11 +15,11 @@
 namespace spheremesh {
 namespace {
 
-// Candidate grid. For a small shape, the bounds grown by kGridMargin of their diagonal are cut
-// into about kGridCellsPerPrimitive cubes per primitive; each cube lists the primitives that can
-// be the nearest anywhere in it. Signed distances are 1-Lipschitz, so for p in a cube of centre
-// c and half diagonal h, d_j(p) >= d_j(c) - h and the union's D(p) <= D(c) + h: a primitive
-// with d_j(c) > D(c) + 2h never wins there and is left out. A query evaluates the first
+// Candidate grid (ShapeSettings::candidateGrid). For a small shape, the bounds grown by kGridMargin
+// of their diagonal are cut into about kGridCellsPerPrimitive cubes per primitive; each cube lists
+// the primitives that can be the nearest anywhere in it. Signed distances are 1-Lipschitz, so for p
+// in a cube of centre c and half diagonal h, d_j(p) >= d_j(c) - h and the union's D(p) <= D(c) + h:
+// a primitive with d_j(c) > D(c) + 2h never wins there and is left out. A query evaluates the first
 // candidate (the nearest at c, usually the winner), then goes through the rest in order of
 // d_j(c), stopping once d_j(c) - |p - c| cannot beat the best, and skipping one whose plane
 // bound cannot: a primitive is convex, so its signed distance is convex too and lies above its
@@ -58,7 +58,7 @@ float Shape::boundedDistance(uint32_t i, glm::vec3 p, float best) const {
   return spheremesh::signedDistance(prim, p);
 }
 
-Shape::Shape(const SphereMesh& input) {
+Shape::Shape(const SphereMesh& input, const ShapeSettings& settings) {
   validateOrThrow(input);
   if (input.empty()) throw Error("sphere-mesh has no spheres: nothing to compile into a shape");
   mesh_ = canonicalize(input);
@@ -97,7 +97,7 @@ Shape::Shape(const SphereMesh& input) {
   for (Aabb& b : boxes) b = {b.min - pad, b.max + pad};
   bvh_ = Bvh::build(boxes, {.maxLeafSize = 4});
   tolerance_ = 4e-6f * scale;
-  buildGrid();
+  if (settings.candidateGrid) buildGrid();
 }
 
 namespace {

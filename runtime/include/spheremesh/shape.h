@@ -31,14 +31,26 @@ struct PrimitiveSource {
   uint32_t index = 0;         ///< Index into mesh().spheres, mesh().segments or mesh().triangles.
 };
 
+/// Options for compiling a Shape.
+struct ShapeSettings {
+  /// Also build the candidate grid (shapes of at most 256 primitives; see shape.cpp): signed
+  /// distance and closest point of points near the surface get about 4x faster (one exact
+  /// primitive evaluation instead of a BVH walk), for about 8 ms of build time and 100-300 KB on a
+  /// 60-primitive shape, against about 0.05 ms without. Worth it for a shape that answers tens of
+  /// thousands of queries or more; leave it off for one rebuilt often (a deforming collider
+  /// rebuilt every step). Answers are the same either way.
+  bool candidateGrid = false;
+};
+
 /// A sphere-mesh compiled for queries. Primitives are, in order: every sphere in no element (by
 /// sphere index), then the canonical segments, then the canonical triangles (see canonicalize());
 /// spheres that are corners of elements are not separate primitives.
 class Shape {
  public:
   /// Compiles @p mesh: validateOrThrow(), canonicalize(), one primitive per element and isolated
-  /// sphere, then the BVH. Throws spheremesh::Error for an invalid or empty mesh.
-  explicit Shape(const SphereMesh& mesh);
+  /// sphere, then the BVH (and the candidate grid when @p settings ask for it). Throws
+  /// spheremesh::Error for an invalid or empty mesh.
+  explicit Shape(const SphereMesh& mesh, const ShapeSettings& settings = {});
 
   /// Exact signed distance from @p p to the solid (the minimum over primitives).
   float signedDistance(glm::vec3 p) const;
@@ -63,6 +75,8 @@ class Shape {
   const SphereMesh& mesh() const { return mesh_; }
   /// The BVH over the primitives' boxes, padded by a few ulps (item i = primitive i).
   const Bvh& bvh() const { return bvh_; }
+  /// True when the candidate grid was built (asked for, and the shape is small enough).
+  bool hasCandidateGrid() const { return !cellStart_.empty(); }
   /// Bounds of the solid.
   Aabb bounds() const { return bounds_; }
   /// Distance within which projectToBoundary() counts a point as on the boundary: a small
