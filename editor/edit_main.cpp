@@ -433,10 +433,11 @@ void helpOverlay(Editor& e) {
 // A button with its shortcut in the tooltip; disabled (greyed) when @p enabled is false.
 bool opButton(const char* label, const char* tip, bool enabled, bool sameLine = true) {
   if (sameLine) ImGui::SameLine();
-  if (!enabled) ImGui::BeginDisabled();
+  // Dimmed by hand: ImGui 1.86's BeginDisabled does not dim reliably with this style.
+  if (!enabled) ImGui::PushStyleVar(ImGuiStyleVar_Alpha, 0.35f);
   const bool pressed = ImGui::Button(label);
-  if (!enabled) ImGui::EndDisabled();
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("%s", tip);
+  if (!enabled) ImGui::PopStyleVar();
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tip);
   return pressed && enabled;
 }
 
