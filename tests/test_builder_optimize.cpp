@@ -47,7 +47,6 @@ TriangleMesh revolve(const std::vector<glm::vec2>& profile, int slices) {
   return m;
 }
 
-
 // Capsule along z: cylinder of half-length h, hemispherical caps of radius r.
 TriangleMesh makeCapsule(float r, float h, int slices, int capStacks, int bodyRings) {
   std::vector<glm::vec2> profile;

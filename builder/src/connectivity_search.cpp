@@ -52,11 +52,21 @@ struct Score {
     sumB += d2 * d2;
     ++nB;
   }
-  double value() const {
+  // The largest distance among the samples a move changed (mesh points whose distance
+  // moved, boundary samples of the new elements).
+  double local = 0.0;
+  double means() const {
     const double ma = nA ? std::pow(sumA / double(nA), 0.25) : 0.0;
     const double mb = nB ? std::pow(sumB / double(nB), 0.25) : 0.0;
-    return std::max(maxA, maxB) + 0.1 * (ma + mb);
+    return ma + mb;
   }
+  // For accepting a move: the two-sided max it leaves.
+  double value() const { return std::max(maxA, maxB) + 0.1 * means(); }
+  // For ranking collapses: the damage where the collapse acts. Ranking by the global max would
+  // make every collapse that stays under the current worst error look free (so the greedy
+  // would spend detail it needs later, e.g. the camel's tail); the local max is the measured
+  // analogue of the quadric cost of TGB13.
+  double collapseCost() const { return local + 0.1 * means(); }
 };
 
 double nearestAll(const std::vector<ElemGeom>& geoms, const dvec3& p, uint32_t* which,
@@ -128,6 +138,7 @@ Score evaluate(const Target& target, const State& s, const Move& mv, size_t newS
         d = std::min(d, elemDistance(g, p));
       }
     if (lost) d = std::min(d, nearestAll(s.geoms, p, nullptr, &mv.removed, d));
+    if (lost || d != s.pointD[i]) sc.local = std::max(sc.local, std::abs(d));
     sc.addA(d);
   }
   const double tol = 1e-5 * target.diagonal;
@@ -149,8 +160,11 @@ Score evaluate(const Target& target, const State& s, const Move& mv, size_t newS
     kept.reserve(s.geoms.size());
     for (size_t e = 0; e < s.geoms.size(); ++e)
       if (!mv.removed[e]) kept.push_back(s.geoms[e]);
-    for (const BoundarySample& b : sampleParts(added, kept, newSamples, seed, tol))
-      sc.addB(target.distance.distance(glm::vec3(boundaryPosition(added, b))));
+    for (const BoundarySample& b : sampleParts(added, kept, newSamples, seed, tol)) {
+      const double d = target.distance.distance(glm::vec3(boundaryPosition(added, b)));
+      sc.local = std::max(sc.local, d);
+      sc.addB(d);
+    }
   }
   return sc;
 }
@@ -239,7 +253,8 @@ void collapseMeasured(const Target& target, Model& model, const SearchOptions& o
       const auto [i, j] = pairs[k];
       const glm::dvec4 merged = 0.5 * (s.model.spheres[i] + s.model.spheres[j]);
       ranked.push_back(
-          {evaluate(target, s, collapseMove(s, i, j, merged), samples, target.seed + step).value(),
+          {evaluate(target, s, collapseMove(s, i, j, merged), samples, target.seed + step)
+               .collapseCost(),
            k});
     }
     std::sort(ranked.begin(), ranked.end());
@@ -256,7 +271,8 @@ void collapseMeasured(const Target& target, Model& model, const SearchOptions& o
       if (rushed || r >= size_t(options.refinePairs)) continue;
       for (const glm::dvec4& merged : {s.model.spheres[i], s.model.spheres[j]}) {
         const double value =
-            evaluate(target, s, collapseMove(s, i, j, merged), samples, target.seed + step).value();
+            evaluate(target, s, collapseMove(s, i, j, merged), samples, target.seed + step)
+                .collapseCost();
         if (value < bestValue) bestValue = value, bi = i, bj = j, bestMerged = merged;
       }
     }

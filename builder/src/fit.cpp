@@ -42,8 +42,8 @@ double nearestAll(const std::vector<ElemGeom>& geoms, const dvec3& p, uint32_t* 
 class Objective {
  public:
   Objective(const Target& target, const Model& model, const std::vector<BoundarySample>& boundary,
-            const FitOptions& options)
-      : target_(target), model_(model), boundary_(boundary), options_(options) {
+            const FitOptions& options, double power)
+      : target_(target), model_(model), boundary_(boundary), options_(options), power_(power) {
     const std::vector<ElemGeom> geoms = buildGeoms(model.spheres);
     // Candidate elements per mesh point: those within a margin of the nearest, so the inner
     // iterations need not scan every element (rebuilt every outer iteration).
@@ -64,7 +64,11 @@ class Objective {
       scale =
           std::max(scale, double(target.distance.distance(glm::vec3(boundaryPosition(geoms, b)))));
     scale_ = std::max(scale, 1e-9 * target.diagonal);
+    max_ = scale;
   }
+
+  // The sampled two-sided max at construction (mesh points and these boundary samples).
+  double initialMax() const { return max_; }
 
   std::vector<ElemGeom> buildGeoms(const std::vector<glm::dvec4>& spheres) const {
     std::vector<ElemGeom> g;
@@ -81,7 +85,7 @@ class Objective {
       spheres[i] = {x[4 * i], x[4 * i + 1], x[4 * i + 2], x[4 * i + 3]};
     const std::vector<ElemGeom> geoms = buildGeoms(spheres);
     grad.assign(x.size(), 0.0);
-    const double p = options_.power;
+    const double p = power_;
     double f = 0.0;
     const double wa = 1.0 / double(std::max<size_t>(1, target_.points.size()));
     for (size_t i = 0; i < target_.points.size(); ++i) {
@@ -140,8 +144,10 @@ class Objective {
   const Model& model_;
   const std::vector<BoundarySample>& boundary_;
   const FitOptions& options_;
+  double power_;
   std::vector<std::vector<uint32_t>> candidates_;
   double scale_ = 1.0;
+  double max_ = 0.0;
 };
 
 double dot(const std::vector<double>& a, const std::vector<double>& b) {
@@ -221,18 +227,32 @@ void lbfgs(const Objective& f, std::vector<double>& x, int iterations, double ma
 void fitModel(const Target& target, Model& model, const FitOptions& options) {
   model = canonicalModel(model);
   if (model.spheres.empty()) return;
-  for (int outer = 0; outer < options.outerIterations; ++outer) {
+  // The p-mean approaches the max as p grows but gets stiffer: start smooth, then sharpen
+  // (doubling p each outer iteration up to 8x). A fit can still raise the max while it lowers
+  // the p-mean, so the best model seen at the start of an outer iteration (fresh boundary
+  // samples) is what is kept.
+  Model best = model;
+  double bestMax = INFINITY;
+  double power = options.power;
+  for (int outer = 0; outer <= options.outerIterations; ++outer) {
     const std::vector<BoundarySample> boundary =
         sampleModelBoundary(model, target.boundarySamples, target.seed + 17 * uint64_t(outer + 1));
-    const Objective objective(target, model, boundary, options);
+    const Objective objective(target, model, boundary, options, power);
+    if (objective.initialMax() < bestMax) {
+      bestMax = objective.initialMax();
+      best = model;
+    }
+    if (outer == options.outerIterations) break;
     std::vector<double> x(4 * model.spheres.size());
     for (size_t i = 0; i < model.spheres.size(); ++i)
       for (int c = 0; c < 4; ++c) x[4 * i + c] = model.spheres[i][c];
     lbfgs(objective, x, options.innerIterations, 0.01 * target.diagonal);
     for (size_t i = 0; i < model.spheres.size(); ++i)
       model.spheres[i] = {x[4 * i], x[4 * i + 1], x[4 * i + 2], std::max(0.0, x[4 * i + 3])};
+    model = canonicalModel(model);
+    if (options.sharpen) power = std::min(2.0 * power, 8.0 * options.power);
   }
-  model = canonicalModel(model);
+  model = best;
 }
 
 SampledError sampledError(const Target& target, const Model& input) {

@@ -21,10 +21,21 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// SPHEREMESH_OPTIMIZE_TRACE=1 prints phase timings to stderr (for tuning).
-void trace(const char* what, Clock::time_point t0) {
-  static const bool on = std::getenv("SPHEREMESH_OPTIMIZE_TRACE") != nullptr;
-  if (on) std::fprintf(stderr, "optimize: %-24s %9.1f ms\n", what, msSince(t0));
+// SPHEREMESH_OPTIMIZE_TRACE=1 prints phase timings to stderr (for tuning); =2 also measures
+// each phase's result (sampled inside, and with the check measure).
+void trace(const char* what, Clock::time_point t0, const detail::Target* target = nullptr,
+           const detail::Model* model = nullptr, const TriangleMesh* mesh = nullptr) {
+  static const char* env = std::getenv("SPHEREMESH_OPTIMIZE_TRACE");
+  if (!env) return;
+  std::fprintf(stderr, "optimize: %-24s %9.1f ms", what, msSince(t0));
+  if (env[0] == '2' && target && model && mesh) {
+    const detail::SampledError e = detail::sampledError(*target, *model);
+    const AssessmentResult q = measure(*mesh, detail::toSphereMesh(*model), 20000, 1);
+    std::fprintf(stderr, "  sampled %.2f%% / %.2f%%  check %.2f%% / %.2f%%",
+                 100 * e.ab / target->diagonal, 100 * e.ba / target->diagonal,
+                 q.meshToSphereMesh.maxPercent, q.sphereMeshToMesh.maxPercent);
+  }
+  std::fprintf(stderr, "\n");
 }
 
 double worst(const AssessmentResult& r) {
@@ -33,8 +44,10 @@ double worst(const AssessmentResult& r) {
 
 detail::FitOptions finalFit() {
   detail::FitOptions f;
-  f.outerIterations = 4;
+  f.outerIterations = 5;
   f.innerIterations = 30;
+  f.power = 8.0;
+  f.sharpen = true;
   return f;
 }
 
@@ -148,14 +161,14 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
     rep.startSpheres = m.spheres.size();
     trace("sqem builds and checks", t0);
     detail::collapseMeasured(target, m, so, nullptr);
-    trace("measured collapse", t0);
+    trace("measured collapse", t0, &target, &m, &mesh);
     rep.collapses = rep.startSpheres - m.spheres.size();
     if (settings.timeBudgetMs > 0.0)
       so.timeBudgetMs = std::max(1.0, settings.timeBudgetMs * 0.85 - msSince(t0));
     rep.connectivityMoves = size_t(detail::improveConnectivity(target, m, so));
-    trace("element moves", t0);
+    trace("element moves", t0, &target, &m, &mesh);
     detail::fitModel(target, m, finalFit());
-    trace("final fit", t0);
+    trace("final fit", t0, &target, &m, &mesh);
     const SphereMesh out = detail::toSphereMesh(m);
     const AssessmentResult q = measure(mesh, out, settings.checkSamples, settings.seed);
     if (worst(q) < worst(sqem)) {

@@ -117,6 +117,7 @@ struct FitOptions {
   int innerIterations = 25;  // L-BFGS iterations per outer iteration
   double power = 12.0;       // p of the p-mean surrogate of the max
   double boundaryWeight = 1.0;
+  bool sharpen = false;  // double the power after each outer iteration (up to 8x)
 };
 
 // Moves centres and radii to lower a p-mean of the exact distances both ways (mesh samples to
@@ -136,10 +137,10 @@ SampledError sampledError(const Target& target, const Model& model);
 struct SearchOptions {
   size_t targetSpheres = 0;    // collapse down to this (0: no target)
   double maxHausdorff = -1.0;  // inverse mode: stop before the sampled error passes this
-  FitOptions stepFit{1, 8, 12.0, 1.0};
-  int newBoundarySamples = 96;
+  FitOptions stepFit{1, 8, 12.0, 1.0, false};
+  int newBoundarySamples = 192;
   int refinePairs = 8;        // pairs, best first, whose end-sphere merges are also tried
-  int moveRounds = 4;         // accepted element moves at most
+  int moveRounds = 16;        // accepted element moves at most
   double timeBudgetMs = 0.0;  // > 0: cheaper steps once spent (makes results load-dependent)
 };
 
