@@ -48,7 +48,16 @@ constexpr int kMarchSteps = 256;
 
 }  // namespace
 
-float Shape::boundedDistance(uint32_t i, glm::vec3 p, float best) const {
+// The hot query paths ask GCC and Clang to inline everything they call (flatten): the primitive
+// distance is called from three places here, and left to itself the compiler keeps one shared
+// out-of-line copy, which costs a call and the kind dispatch on every evaluation.
+#if defined(__GNUC__)
+#define SPHEREMESH_FLATTEN __attribute__((flatten))
+#else
+#define SPHEREMESH_FLATTEN
+#endif
+
+SPHEREMESH_FLATTEN float Shape::boundedDistance(uint32_t i, glm::vec3 p, float best) const {
   const Primitive& prim = primitives_[i];
   // Bounding-sphere lower bound |p - c| - R: when it cannot beat best, skip the exact distance
   // (compared squared: |p - c| >= best + R).
@@ -222,7 +231,7 @@ void Shape::buildGrid() {
   for (int a = 0; a < 3; ++a) gridSize_[a] = b.size[a];
 }
 
-float Shape::nearest(glm::vec3 p, uint32_t* winner) const {
+SPHEREMESH_FLATTEN float Shape::nearest(glm::vec3 p, uint32_t* winner) const {
   const glm::vec3 f = (p - gridOrigin_) * gridInvCell_;
   // False for NaN coordinates and when there is no grid (size 0).
   if (f.x >= 0.0f && f.y >= 0.0f && f.z >= 0.0f && f.x < float(gridSize_[0]) &&
