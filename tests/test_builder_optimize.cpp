@@ -206,9 +206,11 @@ TEST(Optimize, DeterministicForASeed) {
 
 // The inverse mode: the capsule under 1% needs one segment.
 TEST(Optimize, InverseModeFindsTheFewestSpheres) {
-  const TriangleMesh mesh = makeCapsule(0.5f, 1.5f, 24, 6, 12);
+  const TriangleMesh mesh = makeCapsule(0.5f, 1.5f, 16, 4, 6);
   OptimizeSettings s;
   s.maxHausdorffPercent = 1.0;
+  s.meshSamples = 1000;  // a capsule needs few samples; keeps the 64-sphere start quick
+  s.boundarySamples = 800;
   const OptimizeResult r = buildOptimized(mesh, {}, s);
   EXPECT_EQ(r.build.mesh.spheres.size(), 2u);
   EXPECT_LT(worst(measure(mesh, r.build.mesh, s.checkSamples, s.seed)), 1.0f);
