@@ -26,6 +26,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // Huge coordinates make float answers meaningless; the fuzzer explores geometry, not range.
   if (!std::isfinite(scale) || scale > 1e6f) return 0;
   spheremesh::Shape shape(mesh);
+  // The candidate grid must answer exactly as the BVH does (its pruning is exact).
+  spheremesh::ShapeSettings gridSettings;
+  gridSettings.candidateGrid = true;
+  spheremesh::Shape gridShape(mesh, gridSettings);
   uint32_t state = 12345u + static_cast<uint32_t>(size);
   auto next = [&] {
     state = state * 1664525u + 1013904223u;
@@ -36,6 +40,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     spheremesh::ShapeClosest c = shape.closest(p);
     if (!std::isfinite(c.distance) || !std::isfinite(c.point.x) || !std::isfinite(c.normal.x)) {
       std::fprintf(stderr, "non-finite query answer\n");
+      std::abort();
+    }
+    const float viaGrid = gridShape.signedDistance(p);
+    if (!(std::fabs(viaGrid - c.distance) <= 1e-5f * scale)) {
+      std::fprintf(stderr, "grid and BVH disagree: %g vs %g\n", viaGrid, c.distance);
       std::abort();
     }
     // Outside, the nearest primitive's closest point is the union's; inside, projection is.

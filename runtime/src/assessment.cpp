@@ -146,7 +146,11 @@ AssessmentResult assess(const TriangleMesh& mesh, const Shape& shape,
 
 AssessmentResult assess(const TriangleMesh& mesh, const SphereMesh& model,
                         const AssessmentSettings& settings) {
-  const Shape shape(model);
+  // Hundreds of thousands of distance queries on one static shape: the candidate grid's few
+  // milliseconds of build time pay for themselves many times over.
+  ShapeSettings shapeSettings;
+  shapeSettings.candidateGrid = true;
+  const Shape shape(model, shapeSettings);
   return assess(mesh, shape, settings);
 }
 
