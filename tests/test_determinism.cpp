@@ -1,0 +1,52 @@
+// Determinism: the demo scenes (demos/scenes.h, GL-free) give bit-identical states on every run;
+// the hash of the state after N steps is pinned, so any change to the simulation's arithmetic or
+// order shows up here (update the constants deliberately when it is meant to change).
+
+#include <cstdint>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "../demos/scenes.h"
+
+namespace sm = spheremesh;
+
+namespace {
+
+uint64_t run(sm::demo::Scene scene, int steps) {
+  sm::demo::SceneSettings s;
+  s.clothResolution = 16;
+  s.bodyCount = 20;
+  sm::PhysicsWorld world(sm::demo::worldSettings(s));
+  sm::demo::buildScene(world, scene, s);
+  for (int i = 0; i < steps; ++i) world.step();
+  return world.stateHash();
+}
+
+}  // namespace
+
+TEST(Determinism, ClothSceneHashIsPinned) {
+  uint64_t a = run(sm::demo::Scene::Cloth, 90), b = run(sm::demo::Scene::Cloth, 90);
+  std::printf("cloth hash %016llx\n", (unsigned long long)a);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a, 0x9b3b8eb8353f581eull);
+}
+
+TEST(Determinism, AnimatedClothSceneHashIsPinned) {
+  uint64_t a = run(sm::demo::Scene::AnimatedCloth, 90);
+  uint64_t b = run(sm::demo::Scene::AnimatedCloth, 90);
+  std::printf("animated cloth hash %016llx\n", (unsigned long long)a);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a, 0x1d74de4f3e7d59eeull);
+}
+
+TEST(Determinism, RigidSceneHashIsPinned) {
+  uint64_t a = run(sm::demo::Scene::Rigid, 120), b = run(sm::demo::Scene::Rigid, 120);
+  std::printf("rigid hash %016llx\n", (unsigned long long)a);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a, 0xc7e9b508601985a8ull);
+}
+
+TEST(Determinism, DifferentInputGivesADifferentHash) {
+  EXPECT_NE(run(sm::demo::Scene::Cloth, 10), run(sm::demo::Scene::Cloth, 11));
+}
