@@ -129,7 +129,9 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
       detail::Model s = snapshots[k];
       const SphereMesh candidate = detail::toSphereMesh(s);
       const AssessmentResult q = measure(mesh, candidate, settings.checkSamples, settings.seed);
-      if (worst(q) <= settings.maxHausdorffPercent) {
+      // A 3% margin: the check's 20000 samples can miss a slightly worse spot that a denser
+      // assessment (e.g. --assess with 100000 samples) finds.
+      if (worst(q) <= 0.97 * settings.maxHausdorffPercent) {
         if (candidate.spheres.size() < chosen.spheres.size() || worst(chosenQ) > worst(q)) {
           chosen = candidate;
           chosenQ = q;
