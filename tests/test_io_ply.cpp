@@ -326,5 +326,21 @@ TEST(PlyFormatErrors, DuplicateElementFromFaceAndEdge) {
       {"bad.ply", "segment 1", "duplicates"});
 }
 
+// Regression (fuzzer): an ASCII face index far beyond uint64_t used to be converted to an
+// integer for the message, which is undefined behaviour; it must be a plain out-of-range error.
+TEST(PlyFormat, RegressionHugeAsciiIndexIsOutOfRange) {
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float radius\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n0 0 0 1\n2 0 0 0.5\n"
+      "2 0 222222222222222222222222222 \n";
+  try {
+    parseSphereMeshPly(ply, "huge.ply");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("out of range"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace spheremesh

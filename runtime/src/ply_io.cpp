@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -449,10 +450,14 @@ class PlyParser {
   uint32_t toIndex(double v, const char* what, uint64_t r) const {
     if (!(v >= 0) || v != std::floor(v))
       failAt(std::string(what) + " " + std::to_string(r) + ": bad index " + std::to_string(v));
-    if (v >= double(numSpheres_))
-      failAt(std::string(what) + " " + std::to_string(r) + ": index " +
-             std::to_string(static_cast<uint64_t>(v)) + " out of range (" +
+    if (v >= double(numSpheres_)) {
+      // Print through a double: an index read from a float or a huge ASCII number may not fit
+      // uint64_t, and converting it would be undefined (a fuzzer finding).
+      char text[32];
+      std::snprintf(text, sizeof text, "%.17g", v);
+      failAt(std::string(what) + " " + std::to_string(r) + ": index " + text + " out of range (" +
              std::to_string(numSpheres_) + " spheres)");
+    }
     return static_cast<uint32_t>(v);
   }
 
