@@ -1,6 +1,7 @@
-// Triangle-mesh input and preparation. OpenMesh reads the files and decimates; everything the
-// SQEM needs is done on the plain triangle soup, so open, non-manifold and multi-part meshes
-// pass (OpenMesh's halfedge structure is only required by the optional decimation).
+// Triangle-mesh input and preparation. The runtime's parsers read the files (triangle_mesh_io.h);
+// OpenMesh only pre-decimates, on data those parsers have validated. Everything the SQEM needs
+// is done on the plain triangle soup, so open, non-manifold and multi-part meshes pass
+// (OpenMesh's halfedge structure is only required by the optional decimation).
 #include "spheremesh/mesh_input.h"
 #include "spheremesh/triangle_mesh_io.h"
 
@@ -12,7 +13,6 @@
 #include <numeric>
 #include <tuple>
 
-#include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
@@ -21,11 +21,6 @@
 
 #include "spheremesh/error.h"
 #include "spheremesh/file_util.h"
-
-#if __has_include("spheremesh/gltf_io.h")
-#include "spheremesh/gltf_io.h"
-#define SPHEREMESH_HAVE_GLTF_INPUT 1
-#endif
 
 namespace spheremesh {
 namespace {
@@ -298,37 +293,16 @@ TriangleMesh readTriangleMesh(const std::string& path, const InputOptions& optio
   if (ec || !std::filesystem::exists(st)) throw Error(path + ": no such file");
   if (std::filesystem::is_directory(st)) throw Error(path + ": is a directory");
   const std::string ext = fileExtension(path);
-  TriangleMesh mesh;
-  if (ext == "gltf" || ext == "glb") {
-#ifdef SPHEREMESH_HAVE_GLTF_INPUT
-    mesh = parseTriangleMeshGltf(readFile(path), path);
-#else
-    throw Error(path + ": glTF input not yet supported");
-#endif
-  } else if (ext == "ply") {
-    // Our own PLY parser: OpenMesh's loops forever on some malformed headers (a fuzzer found
-    // "end_header" run into the next line), and this one is fuzzed with the sphere-mesh reader.
-    mesh = parseTriangleMeshPly(readFile(path), path);
-  } else if (ext == "obj" || ext == "off" || ext == "stl") {
-    OmMesh om;
-    bool ok = false;
-    {
-      QuietOpenMesh quiet;
-      OpenMesh::IO::Options opt;
-      ok = OpenMesh::IO::read_mesh(om, path, opt);
-    }
-    if (!ok) throw Error(path + ": cannot read as " + ext + " (malformed or unreadable file)");
-    mesh = fromOpenMesh(om);
-  } else {
+  // Our own readers for every format (triangle_mesh_io.h): OpenMesh's loop forever or hang on
+  // some malformed input (a fuzzer found its PLY reader spinning on "end_header" run into the
+  // next line, and its OFF reader on a 16-byte file), and skip lines they cannot parse; ours
+  // are fuzzed, name the line of the first problem and check counts before allocating.
+  // Checked before reading, so that a file of unknown type is not read in full first.
+  static constexpr const char* kFormats[] = {"obj", "off", "ply", "stl", "gltf", "glb"};
+  if (std::find(std::begin(kFormats), std::end(kFormats), ext) == std::end(kFormats))
     throw Error(path + ": unknown mesh format '" + ext +
                 "' (expected obj, off, ply, stl, gltf or glb)");
-  }
-  if (mesh.triangles.empty())
-    // OpenMesh silently skips lines it cannot parse (a "nan" coordinate, a face naming a
-    // vertex that never came), so "no faces" may stem from malformed lines: say so.
-    throw Error(path +
-                ": mesh has no faces (or none that could be read: check for malformed "
-                "vertex or face lines)");
+  TriangleMesh mesh = parseTriangleMesh(readFile(path), path);
   validateOrThrow(mesh, path);
   if (!options.prepare) {
     if (report) {
