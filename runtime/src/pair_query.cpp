@@ -29,10 +29,12 @@ dvec3 perpendicular(dvec3 u) {
 }
 
 // The candidate search of pair_query.h on the Minkowski-difference spheres (c_k, r_k).
+constexpr int kMaxTerms = 24;  // 3 corners x 8 (a box as eight points)
+
 struct Minimax {
-  std::array<dvec3, 9> c;
-  std::array<double, 9> r;
-  std::array<uint8_t, 9> ia, ib;
+  std::array<dvec3, kMaxTerms> c;
+  std::array<double, kMaxTerms> r;
+  std::array<uint8_t, kMaxTerms> ia, ib;
   int count = 0;
   double best = INFINITY;
   dvec3 bestN{0, 0, 1};
@@ -105,8 +107,8 @@ struct Minimax {
     double scale = 0.0;
     for (int k = 0; k < count; ++k) scale = std::max(scale, glm::length(c[k]) + std::abs(r[k]));
     const double tol = 1e-9 * std::max(scale, 1e-30);
-    std::array<int, 9> act;
-    std::array<glm::dvec2, 9> q;
+    std::array<int, kMaxTerms> act;
+    std::array<glm::dvec2, kMaxTerms> q;
     int m = 0;
     for (int k = 0; k < count; ++k)
       if (glm::dot(c[k], n) + r[k] >= best - tol) {
@@ -355,7 +357,7 @@ std::array<Sphere, 3> transformCorners(const Primitive& prim, const Transform& t
 }
 
 PairDistance hullDistance(std::span<const Sphere> a, std::span<const Sphere> b) {
-  assert(!a.empty() && a.size() <= 3 && !b.empty() && b.size() <= 3);
+  assert(!a.empty() && !b.empty() && a.size() * b.size() <= size_t(kMaxTerms));
   return minimaxDistance(a, b);
 }
 

@@ -47,7 +47,9 @@ struct PairDistance {
                                        ///< normal makes them touch.
 };
 
-/// Exact signed distance between the convex hulls of two sets of 1 to 3 spheres each (asserted).
+/// Exact signed distance between the convex hulls of two sets of spheres, with at most 24 sphere
+/// pairs (asserted): primitives (up to 3 corners), or a primitive and a box as 8 points. The
+/// work grows as the cube of the pair count (about 0.1 ms at 24).
 PairDistance hullDistance(std::span<const Sphere> a, std::span<const Sphere> b);
 /// Exact signed distance between two primitives (sphere, round cone, wedge; any pairing).
 PairDistance pairDistance(const Primitive& a, const Primitive& b);
