@@ -160,6 +160,8 @@ void checkAll(Scene& s, int rays) {
   for (const BodyPair& p : broad) gotBroad.insert({p.a.index, p.b.index});
   for (const BodyPair& p : exact) gotExact.insert({p.a.index, p.b.index});
   EXPECT_EQ(broad.size(), gotBroad.size());  // no duplicates
+  w.updatePairs();
+  EXPECT_EQ(w.pairs(), broad);  // the incremental pair list equals the full recomputation
   EXPECT_EQ(gotBroad, wantBroad);
   EXPECT_EQ(gotExact, wantExact);
   EXPECT_GT(wantExact.size(), 0u);

@@ -42,6 +42,7 @@ BodyId World::createBody(const BodyDef& def) {
   b.type = def.type;
   b.alive = true;
   b.proxy = tree_.create(fatten(b.box), index);
+  markMoved(index);  // a reused slot may be listed already (its destruction marked it)
   return {index, b.generation};
 }
 
@@ -57,6 +58,7 @@ void World::destroyBody(BodyId id) {
   b.alive = false;
   b.proxy = DynamicTree::kNull;
   ++b.generation;
+  markMoved(id.index);  // its pairs go at the next updatePairs()
   freeSlots_.push_back(id.index);
 }
 
@@ -69,6 +71,43 @@ void World::setTransform(BodyId id, const Transform& t) {
   // Still inside the fat box: nothing to do (the incremental part of the broad phase).
   if (fat.contains(b.box.min) && fat.contains(b.box.max)) return;
   tree_.move(b.proxy, fatten(b.box));
+  markMoved(id.index);
+}
+
+void World::markMoved(uint32_t index) {
+  if (bodies_[index].moved) return;
+  bodies_[index].moved = true;
+  moved_.push_back(index);
+}
+
+void World::updatePairs() {
+  auto less = [](const BodyPair& x, const BodyPair& y) {
+    return x.a.index < y.a.index || (x.a.index == y.a.index && x.b.index < y.b.index);
+  };
+  // Pairs of unmoved bodies keep their fat boxes, so they still overlap; the rest are redone.
+  std::erase_if(pairs_, [&](const BodyPair& p) {
+    return bodies_[p.a.index].moved || bodies_[p.b.index].moved;
+  });
+  std::vector<BodyPair> fresh;
+  for (uint32_t i : moved_) {
+    const Body& a = bodies_[i];
+    if (!a.alive) continue;
+    tree_.query(tree_.box(a.proxy), [&](int32_t proxy) {
+      const uint32_t j = tree_.userData(proxy);
+      const Body& b = bodies_[j];
+      // Two moved bodies find each other twice: keep it from the smaller index.
+      if (j == i || (b.moved && j < i)) return true;
+      if (interacts(a, b))
+        fresh.push_back(i < j ? BodyPair{idOf(i), idOf(j)} : BodyPair{idOf(j), idOf(i)});
+      return true;
+    });
+  }
+  for (uint32_t i : moved_) bodies_[i].moved = false;
+  moved_.clear();
+  std::sort(fresh.begin(), fresh.end(), less);
+  const size_t mid = pairs_.size();
+  pairs_.insert(pairs_.end(), fresh.begin(), fresh.end());
+  std::inplace_merge(pairs_.begin(), pairs_.begin() + std::ptrdiff_t(mid), pairs_.end(), less);
 }
 
 ShapeInstance World::instance(BodyId id) const {

@@ -65,6 +65,8 @@ struct WorldRayHit {
 struct BodyPair {
   BodyId a;  ///< The body with the smaller index.
   BodyId b;  ///< The other.
+  /// Pairs compare by value.
+  bool operator==(const BodyPair&) const = default;
 };
 
 /// Query filter: bodies whose layer & mask == 0 are skipped.
@@ -124,8 +126,15 @@ class World {
                       QueryFilter filter = {}) const;
 
   /// Every filtered pair of bodies whose fat boxes overlap (broad phase), appended to @p out,
-  /// sorted by (a.index, b.index).
+  /// sorted by (a.index, b.index). Recomputed from scratch (const, thread-safe); a solver
+  /// stepping every frame wants updatePairs() instead.
   size_t broadPhasePairs(std::vector<BodyPair>& out) const;
+  /// Brings pairs() up to date incrementally: only bodies created or whose fat box moved since
+  /// the last call are queried again, the other pairs are kept (their fat boxes did not change).
+  void updatePairs();
+  /// The broad-phase pairs as of the last updatePairs() (same content and order as
+  /// broadPhasePairs() then).
+  const std::vector<BodyPair>& pairs() const { return pairs_; }
   /// Every filtered pair of bodies whose solids overlap (broad phase, then the exact shape test),
   /// appended to @p out, sorted.
   size_t overlappingPairs(std::vector<BodyPair>& out) const;
@@ -141,7 +150,9 @@ class World {
     uint64_t userData = 0;
     BodyType type = BodyType::Static;
     bool alive = false;
+    bool moved = false;  // fat box changed since the last updatePairs()
   };
+  void markMoved(uint32_t index);
   Aabb fatten(const Aabb& b) const;
   bool passes(const Body& b, QueryFilter f) const { return (b.layer & f.mask) != 0; }
   bool interacts(const Body& a, const Body& b) const;
@@ -151,6 +162,8 @@ class World {
   std::vector<Body> bodies_;
   std::vector<uint32_t> freeSlots_;
   DynamicTree tree_;
+  std::vector<uint32_t> moved_;  // bodies with moved set, for updatePairs()
+  std::vector<BodyPair> pairs_;  // sorted by (a.index, b.index)
 };
 
 }  // namespace spheremesh
