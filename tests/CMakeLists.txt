@@ -49,3 +49,18 @@ if(TARGET spheremesh-view)
                    ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/viewer-test)
   set_tests_properties(viewer_screenshots PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 endif()
+
+# The editor: every script operation, file:line errors, recovery from the autosave, and
+# screenshots under xvfb-run; and a foot session (automatic collapse from the builder's 64 spheres
+# down to 14), which skips without the seed paper's meshes.
+if(TARGET spheremesh-edit)
+  add_test(NAME editor_program
+           COMMAND xvfb-run -a -s "-screen 0 1280x800x24" bash
+                   ${CMAKE_CURRENT_SOURCE_DIR}/editor/edit_test.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/editor-test)
+  set_tests_properties(editor_program PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+  add_test(NAME editor_foot_session
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/editor/foot_session.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/editor-foot)
+  set_tests_properties(editor_foot_session PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+endif()
