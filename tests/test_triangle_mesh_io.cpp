@@ -136,6 +136,17 @@ TEST(TriangleMeshObj, WeightColoursContinuationAndForwardReferences) {
   EXPECT_EQ(m.triangles[0], glm::uvec3(0, 1, 2));
 }
 
+// Each continued line is looked at once: a long run of blank continued lines (which once made
+// the joined statement's blanks be rescanned at every line) reads in linear time.
+TEST(TriangleMeshObj, LongContinuationStaysLinear) {
+  std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  for (int k = 0; k < 100000; ++k) obj += "    \\\n";
+  obj += "f 1 2 3\n";
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(parseTriangleMeshObj(obj, "c.obj").triangles.size(), 1u);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+}
+
 TEST(TriangleMeshObj, EmptyFileIsAnError) {
   EXPECT_HAS(errorOf([] { parseTriangleMeshObj("", "e.obj"); }), "e.obj: empty file");
   EXPECT_HAS(errorOf([] { parseTriangleMeshObj(" \n\r\n\t\n", "e.obj"); }), "empty file");

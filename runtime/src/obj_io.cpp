@@ -93,18 +93,29 @@ class ObjParser {
     if (!lines_.next(line)) return false;
     statementLine_ = lines_.lineNumber();
     line = stripComment(line);
-    if (io::trim(line).empty() || io::trim(line).back() != '\\') {
+    if (!continues(line)) {
       out = line;
       return true;
     }
+    // Only each new piece is looked at, so a long run of continued lines stays linear.
     joined_.assign(line);
-    while (!io::trim(joined_).empty() && io::trim(joined_).back() == '\\') {
-      joined_.resize(joined_.find_last_of('\\'));
+    while (lines_.next(line)) {
+      line = stripComment(line);
+      const bool more = continues(line);
       joined_ += ' ';
-      if (!lines_.next(line)) break;
-      joined_ += stripComment(line);
+      joined_ += line;
+      if (!more) break;
     }
     out = joined_;
+    return true;
+  }
+
+  // True when @p line ends in a backslash (blanks after it allowed), which is then removed.
+  static bool continues(std::string_view& line) {
+    size_t end = line.size();
+    while (end > 0 && io::isBlank(line[end - 1])) --end;
+    if (end == 0 || line[end - 1] != '\\') return false;
+    line = line.substr(0, end - 1);
     return true;
   }
 
