@@ -69,7 +69,7 @@ void BM_RigidPile(benchmark::State& state) {
   sm::PhysicsWorld world;
   auto shape = std::make_shared<const sm::Shape>(starMesh());
   for (int i = 0; i < n; ++i) {
-    sm::BodyDef d;
+    sm::RigidBodyDef d;
     d.shape = shape;
     d.position = pilePosition(i);
     d.orientation = glm::angleAxis(0.7f * i, glm::normalize(glm::vec3(1, 2, 3)));

@@ -171,7 +171,7 @@ struct Drawing {
       const SphereMesh& m = b.shape->mesh();
       std::vector<Sphere> spheres(m.spheres);
       for (Sphere& s : spheres) s.center = b.shapeToWorld(s.center);
-      append(b.type == BodyType::Dynamic ? moving : still, m, spheres);
+      append(b.type == RigidBodyType::Dynamic ? moving : still, m, spheres);
     }
     for (size_t i = 0; i < world.colliderCount(); ++i) {
       const DeformingCollider& c = world.collider({uint32_t(i)});

@@ -113,8 +113,8 @@ inline void buildScene(PhysicsWorld& world, Scene scene, const SceneSettings& se
     cloth.thickness = 0.02f;
     cloth.bendCompliance = 2e-3f;
     if (scene == Scene::Cloth) {
-      BodyDef dome;
-      dome.type = BodyType::Static;
+      RigidBodyDef dome;
+      dome.type = RigidBodyType::Static;
       dome.shape = std::make_shared<const Shape>(domeMesh());
       world.createBody(dome);
     } else {
@@ -132,8 +132,8 @@ inline void buildScene(PhysicsWorld& world, Scene scene, const SceneSettings& se
     return;
   }
   // Rigid: a ramp and a ring of capsules as static scenery, bodies dropped in a loose grid.
-  BodyDef ramp;
-  ramp.type = BodyType::Static;
+  RigidBodyDef ramp;
+  ramp.type = RigidBodyType::Static;
   {
     SphereMesh m;
     m.spheres = {{{-0.8f, 0, -0.7f}, 0.06f},
@@ -146,8 +146,8 @@ inline void buildScene(PhysicsWorld& world, Scene scene, const SceneSettings& se
   ramp.position = {-0.9f, 0.55f, 0};
   ramp.orientation = glm::angleAxis(-0.45f, glm::vec3(0, 0, 1));
   world.createBody(ramp);
-  BodyDef ring;
-  ring.type = BodyType::Static;
+  RigidBodyDef ring;
+  ring.type = RigidBodyType::Static;
   {
     SphereMesh m;
     const int k = 10;
@@ -189,7 +189,7 @@ inline void buildScene(PhysicsWorld& world, Scene scene, const SceneSettings& se
       shapes.push_back(std::make_shared<const Shape>(*m));
   }
   for (uint32_t i = 0; i < settings.bodyCount; ++i) {
-    BodyDef d;
+    RigidBodyDef d;
     d.shape = shapes[i % shapes.size()];
     uint32_t layer = i / 16, cell = i % 16;
     d.position = {-1.0f + 0.4f * float(cell % 4) + 0.05f * float(layer % 2), 1.3f + 0.35f * layer,
@@ -203,8 +203,8 @@ inline void buildScene(PhysicsWorld& world, Scene scene, const SceneSettings& se
 }
 
 /// The world settings every scene uses.
-inline WorldSettings worldSettings(const SceneSettings& settings = {}) {
-  WorldSettings w;
+inline PhysicsSettings worldSettings(const SceneSettings& settings = {}) {
+  PhysicsSettings w;
   w.substeps = settings.substeps;
   return w;
 }

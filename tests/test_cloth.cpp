@@ -75,7 +75,7 @@ TEST(Cloth, TriangleMeshDerivesStretchAndBending) {
 }
 
 TEST(Cloth, HangsFromPinsWithLittleStretch) {
-  sm::WorldSettings s;
+  sm::PhysicsSettings s;
   s.groundPlane = false;
   sm::PhysicsWorld w(s);
   sm::ClothDef d = sm::makeGridCloth({0, 2, 0}, {1, 0, 0}, {0, 0, 1}, 16, 16);
@@ -97,8 +97,8 @@ TEST(Cloth, HangsFromPinsWithLittleStretch) {
 
 TEST(Cloth, DrapesOverAStaticSphereWithoutPenetrating) {
   sm::PhysicsWorld w;
-  sm::BodyDef ball;
-  ball.type = sm::BodyType::Static;
+  sm::RigidBodyDef ball;
+  ball.type = sm::RigidBodyType::Static;
   ball.shape = sphere({0, 0, 0}, 0.4f);
   ball.position = {0, 0.5f, 0};
   w.createBody(ball);
@@ -120,7 +120,7 @@ TEST(Cloth, DrapesOverAStaticSphereWithoutPenetrating) {
 
 TEST(Cloth, FrictionHoldsOrLetsGoOnTheGround) {
   auto slide = [](float mu) {
-    sm::WorldSettings s;
+    sm::PhysicsSettings s;
     s.groundStaticFriction = s.groundDynamicFriction = mu;
     sm::PhysicsWorld w(s);
     sm::ClothDef d = square(0.5f, 8, 0.01f);
@@ -142,11 +142,11 @@ TEST(Cloth, PushesALightDynamicBodyBack) {
   d.areaDensity = 0.5f;
   d.stretchCompliance = 1e-5f;
   sm::ClothId cid = w.createCloth(d);
-  sm::BodyDef b;
+  sm::RigidBodyDef b;
   b.shape = sphere({0, 0, 0}, 0.1f);
   b.density = 50.0f;  // 0.2 kg, about the cloth's mass
   b.position = {0, 1.3f, 0};
-  sm::BodyId bid = w.createBody(b);
+  sm::RigidBodyId bid = w.createBody(b);
   for (int i = 0; i < 240; ++i) w.step();
   const sm::RigidBody& body = w.body(bid);
   EXPECT_TRUE(allFinite(w.cloth(cid)));
@@ -229,8 +229,8 @@ TEST(Cloth, BadDefinitionsAreRejected) {
 
 TEST(Cloth, SoakOverSphereMeshStaysFiniteWithBoundedEnergy) {
   sm::PhysicsWorld w;
-  sm::BodyDef table;
-  table.type = sm::BodyType::Static;
+  sm::RigidBodyDef table;
+  table.type = sm::RigidBodyType::Static;
   table.shape = std::make_shared<const sm::Shape>(slabMesh(0.4f, 0.05f));
   table.position = {0, 0.6f, 0};
   w.createBody(table);

@@ -43,9 +43,9 @@ bool finite(glm::vec3 v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-sm::BodyId drop(sm::PhysicsWorld& w, std::shared_ptr<const sm::Shape> s, glm::vec3 p,
-                float restitution = 0.0f) {
-  sm::BodyDef d;
+sm::RigidBodyId drop(sm::PhysicsWorld& w, std::shared_ptr<const sm::Shape> s, glm::vec3 p,
+                     float restitution = 0.0f) {
+  sm::RigidBodyDef d;
   d.shape = std::move(s);
   d.position = p;
   d.restitution = restitution;
@@ -56,7 +56,7 @@ sm::BodyId drop(sm::PhysicsWorld& w, std::shared_ptr<const sm::Shape> s, glm::ve
 
 TEST(RigidBody, SphereComesToRestOnTheGroundAndSleeps) {
   sm::PhysicsWorld w;
-  sm::BodyId b = drop(w, sphere(0.25f), {0, 1, 0});
+  sm::RigidBodyId b = drop(w, sphere(0.25f), {0, 1, 0});
   for (int i = 0; i < 180; ++i) w.step();
   EXPECT_NEAR(w.body(b).position.y, 0.25f, 0.005f);
   EXPECT_LT(glm::length(w.body(b).linearVelocity), 0.05f);
@@ -66,7 +66,7 @@ TEST(RigidBody, SphereComesToRestOnTheGroundAndSleeps) {
 TEST(RigidBody, RestitutionBouncesToAboutESquaredTheHeight) {
   auto peakAfterFirstBounce = [](float e) {
     sm::PhysicsWorld w;
-    sm::BodyId b = drop(w, sphere(0.1f), {0, 1.1f, 0}, e);
+    sm::RigidBodyId b = drop(w, sphere(0.1f), {0, 1.1f, 0}, e);
     bool bounced = false;
     float peak = 0.0f;
     for (int i = 0; i < 120; ++i) {
@@ -81,15 +81,15 @@ TEST(RigidBody, RestitutionBouncesToAboutESquaredTheHeight) {
 }
 
 TEST(RigidBody, FrictionStopsASlidingSlabAtTheCoulombDistance) {
-  sm::WorldSettings s;
+  sm::PhysicsSettings s;
   s.groundDynamicFriction = 0.4f;
   sm::PhysicsWorld w(s);
-  sm::BodyDef d;
+  sm::RigidBodyDef d;
   d.shape = slab(0.4f, 0.4f, 0.05f);
   d.position = {0, 0.05f, 0};
   d.dynamicFriction = 0.4f;
   d.linearVelocity = {3, 0, 0};
-  sm::BodyId b = w.createBody(d);
+  sm::RigidBodyId b = w.createBody(d);
   for (int i = 0; i < 180; ++i) w.step();
   float mu = 0.4f;  // sqrt(0.4 * 0.4)
   float expected = 3.0f * 3.0f / (2.0f * mu * 9.81f);
@@ -97,12 +97,12 @@ TEST(RigidBody, FrictionStopsASlidingSlabAtTheCoulombDistance) {
   EXPECT_LT(std::abs(w.body(b).linearVelocity.x), 0.05f);
 
   sm::PhysicsWorld slippery([] {
-    sm::WorldSettings s0;
+    sm::PhysicsSettings s0;
     s0.groundDynamicFriction = 0.0f;
     s0.groundStaticFriction = 0.0f;
     return s0;
   }());
-  sm::BodyId c = slippery.createBody(d);
+  sm::RigidBodyId c = slippery.createBody(d);
   for (int i = 0; i < 60; ++i) slippery.step();
   EXPECT_NEAR(slippery.body(c).linearVelocity.x, 3.0f, 0.05f);
 }
@@ -110,7 +110,7 @@ TEST(RigidBody, FrictionStopsASlidingSlabAtTheCoulombDistance) {
 TEST(RigidBody, StackOfSlabsSettlesAndSleeps) {
   sm::PhysicsWorld w;
   auto s = slab(0.6f, 0.6f, 0.05f);
-  sm::BodyId ids[4];
+  sm::RigidBodyId ids[4];
   for (int i = 0; i < 4; ++i) ids[i] = drop(w, s, {0.01f * i, 0.06f + 0.12f * i, 0});
   for (int i = 0; i < 300; ++i) w.step();
   for (int i = 0; i < 4; ++i) {
@@ -123,12 +123,12 @@ TEST(RigidBody, StackOfSlabsSettlesAndSleeps) {
 
 TEST(RigidBody, CapsuleRestsOnStaticSphereMeshScenery) {
   sm::PhysicsWorld w;
-  sm::BodyDef table;
-  table.type = sm::BodyType::Static;
+  sm::RigidBodyDef table;
+  table.type = sm::RigidBodyType::Static;
   table.shape = slab(2.0f, 2.0f, 0.1f);
   table.position = {0, 0.5f, 0};
   w.createBody(table);
-  sm::BodyId b = drop(w, capsule(0.5f, 0.1f), {0.2f, 1.2f, 0.1f});
+  sm::RigidBodyId b = drop(w, capsule(0.5f, 0.1f), {0.2f, 1.2f, 0.1f});
   for (int i = 0; i < 240; ++i) w.step();
   EXPECT_NEAR(w.body(b).position.y, 0.5f + 0.1f + 0.1f, 0.01f);
   EXPECT_LT(glm::length(w.body(b).linearVelocity), 0.05f);
@@ -136,10 +136,10 @@ TEST(RigidBody, CapsuleRestsOnStaticSphereMeshScenery) {
 
 TEST(RigidBody, SleepingBodyWakesWhenHit) {
   sm::PhysicsWorld w;
-  sm::BodyId a = drop(w, sphere(0.2f), {0, 0.2f, 0});
+  sm::RigidBodyId a = drop(w, sphere(0.2f), {0, 0.2f, 0});
   for (int i = 0; i < 60; ++i) w.step();
   ASSERT_FALSE(w.body(a).awake);
-  sm::BodyDef d;
+  sm::RigidBodyDef d;
   d.shape = sphere(0.2f);
   d.position = {-1.0f, 0.2f, 0};
   d.linearVelocity = {4, 0, 0};
@@ -150,32 +150,32 @@ TEST(RigidBody, SleepingBodyWakesWhenHit) {
 
 TEST(RigidBody, KinematicBodyPushesADynamicOne) {
   sm::PhysicsWorld w;
-  sm::BodyDef k;
-  k.type = sm::BodyType::Kinematic;
+  sm::RigidBodyDef k;
+  k.type = sm::RigidBodyType::Kinematic;
   k.shape = sphere(0.3f);
   k.position = {-1.0f, 0.3f, 0};
   k.linearVelocity = {1, 0, 0};
-  sm::BodyId kid = w.createBody(k);
-  sm::BodyId b = drop(w, sphere(0.2f), {0, 0.2f, 0});
+  sm::RigidBodyId kid = w.createBody(k);
+  sm::RigidBodyId b = drop(w, sphere(0.2f), {0, 0.2f, 0});
   for (int i = 0; i < 90; ++i) w.step();
   EXPECT_NEAR(w.body(kid).position.x, 0.5f, 1e-3f);
   EXPECT_GT(w.body(b).position.x, w.body(kid).position.x + 0.45f);
 }
 
 TEST(RigidBody, FastBodyDoesNotTunnelThroughAThinSlabAtTheSpeedCap) {
-  sm::WorldSettings s;
+  sm::PhysicsSettings s;
   s.groundPlane = false;
   s.gravity = {0, 0, 0};
   sm::PhysicsWorld w(s);
-  sm::BodyDef wall;
-  wall.type = sm::BodyType::Static;
+  sm::RigidBodyDef wall;
+  wall.type = sm::RigidBodyType::Static;
   wall.shape = slab(2.0f, 2.0f, 0.01f);  // 2 cm thick
   w.createBody(wall);
-  sm::BodyDef d;
+  sm::RigidBodyDef d;
   d.shape = sphere(0.05f);
   d.position = {0.1f, 1.0f, 0.0f};
   d.linearVelocity = {0, -s.maxLinearSpeed, 0};
-  sm::BodyId b = w.createBody(d);
+  sm::RigidBodyId b = w.createBody(d);
   for (int i = 0; i < 30; ++i) w.step();
   EXPECT_GT(w.body(b).position.y, 0.0f);
   EXPECT_TRUE(finite(w.body(b).position));
@@ -183,7 +183,7 @@ TEST(RigidBody, FastBodyDoesNotTunnelThroughAThinSlabAtTheSpeedCap) {
 
 TEST(RigidBody, BadDefinitionsAreRejected) {
   sm::PhysicsWorld w;
-  sm::BodyDef d;
+  sm::RigidBodyDef d;
   EXPECT_THROW(w.createBody(d), sm::Error);  // no shape
   d.shape = sphere(0.1f);
   d.density = 0.0f;
@@ -199,13 +199,13 @@ TEST(RigidBody, BadDefinitionsAreRejected) {
   d.restitution = 0.0f;
   d.shape = sphere(0.0f);  // a point: zero volume, zero mass
   EXPECT_THROW(w.createBody(d), sm::Error);
-  d.type = sm::BodyType::Static;  // static bodies need no mass
+  d.type = sm::RigidBodyType::Static;  // static bodies need no mass
   EXPECT_NO_THROW(w.createBody(d));
   EXPECT_THROW(sm::Shape(sm::SphereMesh{}), sm::Error);  // an empty sphere-mesh
 }
 
 TEST(RigidBody, BadTimeStepsAreRejectedOrCapped) {
-  sm::WorldSettings s;
+  sm::PhysicsSettings s;
   s.timeStep = 0.0f;
   EXPECT_THROW(sm::PhysicsWorld{s}, sm::Error);
   s.timeStep = NAN;
@@ -214,7 +214,7 @@ TEST(RigidBody, BadTimeStepsAreRejectedOrCapped) {
   s.substeps = 0;
   EXPECT_THROW(sm::PhysicsWorld{s}, sm::Error);
   sm::PhysicsWorld w;
-  sm::BodyId b = drop(w, sphere(0.2f), {0, 1, 0});
+  sm::RigidBodyId b = drop(w, sphere(0.2f), {0, 1, 0});
   EXPECT_THROW(w.update(NAN), sm::Error);
   EXPECT_THROW(w.update(-1.0f), sm::Error);
   EXPECT_EQ(w.update(1e9f), w.settings().maxStepsPerUpdate);
@@ -225,15 +225,15 @@ TEST(RigidBody, BadTimeStepsAreRejectedOrCapped) {
 
 TEST(RigidBody, SoakOfTumblingBodiesStaysFiniteWithBoundedEnergy) {
   sm::PhysicsWorld w;
-  sm::BodyDef scenery;
-  scenery.type = sm::BodyType::Static;
+  sm::RigidBodyDef scenery;
+  scenery.type = sm::RigidBodyType::Static;
   scenery.shape = capsule(3.0f, 0.3f);
   scenery.position = {0, 0.3f, 0};
   w.createBody(scenery);
   std::shared_ptr<const sm::Shape> shapes[3] = {sphere(0.15f), capsule(0.4f, 0.1f),
                                                 slab(0.3f, 0.2f, 0.05f)};
   for (int i = 0; i < 24; ++i) {
-    sm::BodyDef d;
+    sm::RigidBodyDef d;
     d.shape = shapes[i % 3];
     d.position = {-1.0f + 0.09f * i, 1.0f + 0.35f * i, 0.07f * (i % 5) - 0.14f};
     d.orientation = glm::angleAxis(0.7f * i, glm::normalize(glm::vec3(1, 2, 3)));

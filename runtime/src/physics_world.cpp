@@ -182,9 +182,9 @@ glm::vec3 DeformingCollider::surfaceVelocity(uint32_t primitive, glm::vec3 point
   return v;
 }
 
-PhysicsWorld::PhysicsWorld(const WorldSettings& settings)
+PhysicsWorld::PhysicsWorld(const PhysicsSettings& settings)
     : settings_(settings), clock_(settings.timeStep, std::max(settings.maxStepsPerUpdate, 1)) {
-  const WorldSettings& s = settings_;
+  const PhysicsSettings& s = settings_;
   if (!finite(s.gravity)) throw Error("world: gravity is not finite");
   if (s.substeps < 1 || s.substeps > 1000) throw Error("world: substeps must be in [1, 1000]");
   if (s.maxStepsPerUpdate < 1) throw Error("world: maxStepsPerUpdate must be >= 1");
@@ -207,10 +207,10 @@ PhysicsWorld::PhysicsWorld(const WorldSettings& settings)
 
 PhysicsWorld::~PhysicsWorld() = default;
 
-BodyId PhysicsWorld::createBody(const BodyDef& def) {
-  BodyDef d = def;
-  if (d.type == BodyType::Dynamic && d.shape && !d.massProperties && std::isfinite(d.density) &&
-      d.density > 0.0f) {
+RigidBodyId PhysicsWorld::createBody(const RigidBodyDef& def) {
+  RigidBodyDef d = def;
+  if (d.type == RigidBodyType::Dynamic && d.shape && !d.massProperties &&
+      std::isfinite(d.density) && d.density > 0.0f) {
     auto key = std::make_tuple(d.shape.get(), d.density, d.massSettings.resolution);
     auto it = massCache_.find(key);
     if (it == massCache_.end())
@@ -249,17 +249,17 @@ ColliderId PhysicsWorld::createDeformingCollider(const DeformingColliderDef& def
   return {uint32_t(colliders_.size() - 1)};
 }
 
-void PhysicsWorld::setBodyVelocity(BodyId id, glm::vec3 linear, glm::vec3 angular) {
+void PhysicsWorld::setBodyVelocity(RigidBodyId id, glm::vec3 linear, glm::vec3 angular) {
   if (!finite(linear) || !finite(angular)) throw Error("body: velocity is not finite");
   RigidBody& b = bodies_[id.index];
-  if (b.type == BodyType::Static) return;
+  if (b.type == RigidBodyType::Static) return;
   b.linearVelocity = clampLength(linear, settings_.maxLinearSpeed);
   b.angularVelocity = clampLength(angular, settings_.maxAngularSpeed);
   b.awake = true;
   b.sleepTime = 0.0f;
 }
 
-void PhysicsWorld::setBodyTransform(BodyId id, glm::vec3 position, glm::quat orientation) {
+void PhysicsWorld::setBodyTransform(RigidBodyId id, glm::vec3 position, glm::quat orientation) {
   glm::vec4 q(orientation.x, orientation.y, orientation.z, orientation.w);
   if (!finite(position) || !(glm::length(q) > 1e-6f) || !std::isfinite(glm::length(q)))
     throw Error("body: transform is not finite");
@@ -323,7 +323,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
   std::vector<float> travel(n, 0.0f);
   for (size_t i = 0; i < n; ++i) {
     const RigidBody& b = bodies_[i];
-    if (b.type != BodyType::Static && b.awake)
+    if (b.type != RigidBodyType::Static && b.awake)
       travel[i] =
           (glm::length(b.linearVelocity) + glm::length(b.angularVelocity) * b.boundingRadius) * dt;
     boxes[i] = expand(b.worldBounds(), travel[i] + 0.5f * settings_.contactMargin);
@@ -334,8 +334,8 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     return boxes[a].min.x < boxes[b].min.x || (boxes[a].min.x == boxes[b].min.x && a < b);
   });
   auto active = [&](const RigidBody& b) {
-    return (b.type == BodyType::Dynamic && b.awake) ||
-           (b.type == BodyType::Kinematic &&
+    return (b.type == RigidBodyType::Dynamic && b.awake) ||
+           (b.type == RigidBodyType::Kinematic &&
             (glm::dot(b.linearVelocity, b.linearVelocity) > 0.0f ||
              glm::dot(b.angularVelocity, b.angularVelocity) > 0.0f));
   };
@@ -349,7 +349,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
         continue;
       const RigidBody &bi = bodies_[i], &bj = bodies_[j];
       if (!active(bi) && !active(bj)) continue;
-      if (bi.type != BodyType::Dynamic && bj.type != BodyType::Dynamic) continue;
+      if (bi.type != RigidBodyType::Dynamic && bj.type != RigidBodyType::Dynamic) continue;
       pairs.push_back(std::minmax(i, j));
     }
   }
@@ -385,11 +385,11 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     RigidBody &bi = bodies_[i], &bj = bodies_[j];
     // A sleeping body touched by one that is really moving wakes up (its island follows).
     auto moving = [&](const RigidBody& b) {
-      return (b.type == BodyType::Dynamic && b.awake && b.sleepTime == 0.0f) ||
-             (b.type == BodyType::Kinematic && active(b));
+      return (b.type == RigidBodyType::Dynamic && b.awake && b.sleepTime == 0.0f) ||
+             (b.type == RigidBodyType::Kinematic && active(b));
     };
-    if (bi.type == BodyType::Dynamic && !bi.awake && moving(bj)) bi.awake = true;
-    if (bj.type == BodyType::Dynamic && !bj.awake && moving(bi)) bj.awake = true;
+    if (bi.type == RigidBodyType::Dynamic && !bi.awake && moving(bj)) bi.awake = true;
+    if (bj.type == RigidBodyType::Dynamic && !bj.awake && moving(bi)) bj.awake = true;
     float margin = settings_.contactMargin + travel[i] + travel[j];
     sampleAgainst(i, j, margin);
     sampleAgainst(j, i, margin);
@@ -437,7 +437,7 @@ void PhysicsWorld::detectParticleContacts(float dt) {
     std::vector<float> bodyTravel(bodies_.size(), 0.0f);
     for (uint32_t bi = 0; bi < bodies_.size(); ++bi) {
       const RigidBody& b = bodies_[bi];
-      if (b.type != BodyType::Static)
+      if (b.type != RigidBodyType::Static)
         bodyTravel[bi] =
             (glm::length(b.linearVelocity) + glm::length(b.angularVelocity) * b.boundingRadius) *
             dt;
@@ -476,7 +476,7 @@ void PhysicsWorld::detectParticleContacts(float dt) {
         c.staticFriction = combineFriction(cloth.staticFriction, b.staticFriction);
         c.dynamicFriction = combineFriction(cloth.dynamicFriction, b.dynamicFriction);
         particleContacts_.push_back(c);
-        if (b.type == BodyType::Dynamic && !b.awake &&
+        if (b.type == RigidBodyType::Dynamic && !b.awake &&
             glm::length(ps.velocity[i]) > settings_.sleepLinearSpeed)
           b.awake = true;
       }
@@ -505,8 +505,8 @@ void PhysicsWorld::integrateBodies(float h) {
   for (RigidBody& b : bodies_) {
     b.previousPosition = b.position;
     b.previousOrientation = b.orientation;
-    if (b.type == BodyType::Static) continue;
-    if (b.type == BodyType::Dynamic) {
+    if (b.type == RigidBodyType::Static) continue;
+    if (b.type == RigidBodyType::Dynamic) {
       if (!b.awake) continue;
       b.linearVelocity += h * settings_.gravity;
       b.linearVelocity *= 1.0f / (1.0f + h * b.linearDamping);
@@ -684,7 +684,7 @@ void PhysicsWorld::updateSleep(float dt) {
   const float lin2 = settings_.sleepLinearSpeed * settings_.sleepLinearSpeed;
   const float ang2 = settings_.sleepAngularSpeed * settings_.sleepAngularSpeed;
   for (RigidBody& b : bodies_) {
-    if (b.type != BodyType::Dynamic || !b.awake) continue;
+    if (b.type != RigidBodyType::Dynamic || !b.awake) continue;
     // Last line of defence: a state that went non-finite restarts at rest where it was.
     if (!finite(b.position) || !std::isfinite(b.orientation.w) || !finite(b.linearVelocity) ||
         !finite(b.angularVelocity)) {
@@ -705,7 +705,8 @@ void PhysicsWorld::updateSleep(float dt) {
   };
   for (const RigidContact& c : bodyContacts_) {
     if (!c.touched || c.b == kGround) continue;
-    if (bodies_[c.a].type != BodyType::Dynamic || bodies_[c.b].type != BodyType::Dynamic) continue;
+    if (bodies_[c.a].type != RigidBodyType::Dynamic || bodies_[c.b].type != RigidBodyType::Dynamic)
+      continue;
     uint32_t ra = find(c.a), rb = find(c.b);
     if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
   }
@@ -713,7 +714,7 @@ void PhysicsWorld::updateSleep(float dt) {
   std::vector<uint8_t> hasAwake(n, 0), hasAsleep(n, 0);
   for (uint32_t i = 0; i < n; ++i) {
     const RigidBody& b = bodies_[i];
-    if (b.type != BodyType::Dynamic) continue;
+    if (b.type != RigidBodyType::Dynamic) continue;
     uint32_t r = find(i);
     if (b.awake) {
       hasAwake[r] = 1;
@@ -725,7 +726,7 @@ void PhysicsWorld::updateSleep(float dt) {
   uint32_t awake = 0;
   for (uint32_t i = 0; i < n; ++i) {
     RigidBody& b = bodies_[i];
-    if (b.type != BodyType::Dynamic) continue;
+    if (b.type != RigidBodyType::Dynamic) continue;
     uint32_t r = find(i);
     if (hasAwake[r] && minSleep[r] >= settings_.timeToSleep) {
       b.awake = false;
@@ -759,7 +760,7 @@ uint64_t PhysicsWorld::stateHash() const {
 double PhysicsWorld::kineticEnergy() const {
   double e = 0.0;
   for (const RigidBody& b : bodies_) {
-    if (b.type != BodyType::Dynamic) continue;
+    if (b.type != RigidBodyType::Dynamic) continue;
     glm::mat3 r = glm::mat3_cast(b.orientation);
     glm::vec3 wl = glm::transpose(r) * b.angularVelocity;
     e += 0.5 * double(b.mass) * double(glm::dot(b.linearVelocity, b.linearVelocity));
@@ -776,7 +777,7 @@ double PhysicsWorld::kineticEnergy() const {
 double PhysicsWorld::potentialEnergy() const {
   double e = 0.0;
   for (const RigidBody& b : bodies_)
-    if (b.type == BodyType::Dynamic)
+    if (b.type == RigidBodyType::Dynamic)
       e -= double(b.mass) * double(glm::dot(settings_.gravity, b.position));
   for (const Cloth& c : cloths_)
     for (size_t i = 0; i < c.particles.size(); ++i)

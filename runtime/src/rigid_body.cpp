@@ -87,7 +87,7 @@ std::vector<Sphere> collisionSamples(const SphereMesh& mesh, float spacing, uint
   return out;
 }
 
-RigidBody makeRigidBody(const BodyDef& def) {
+RigidBody makeRigidBody(const RigidBodyDef& def) {
   if (!def.shape) throw Error("body: no shape");
   if (!finite(def.position)) throw Error("body: position is not finite");
   glm::vec4 q(def.orientation.x, def.orientation.y, def.orientation.z, def.orientation.w);
@@ -117,7 +117,7 @@ RigidBody makeRigidBody(const BodyDef& def) {
   b.angularDamping = def.angularDamping;
   b.allowSleep = def.allowSleep;
   b.userData = def.userData;
-  if (def.type == BodyType::Dynamic) {
+  if (def.type == RigidBodyType::Dynamic) {
     if (!(std::isfinite(def.density) && def.density > 0.0f))
       throw Error("body: a dynamic body needs a finite density > 0, got " +
                   std::to_string(def.density));
@@ -136,7 +136,7 @@ RigidBody makeRigidBody(const BodyDef& def) {
     b.inverseInertiaLocal = glm::inverse(mp.inertia);
     b.linearVelocity = def.linearVelocity;
     b.angularVelocity = def.angularVelocity;
-  } else if (def.type == BodyType::Kinematic) {
+  } else if (def.type == RigidBodyType::Kinematic) {
     b.localCenter = def.shape->bounds().center();
     b.linearVelocity = def.linearVelocity;
     b.angularVelocity = def.angularVelocity;

@@ -41,7 +41,7 @@
 namespace spheremesh {
 
 /// World-wide settings; the defaults simulate metres, kilograms and seconds under Earth gravity.
-struct WorldSettings {
+struct PhysicsSettings {
   glm::vec3 gravity{0.0f, -9.81f, 0.0f};  ///< m/s^2.
   float timeStep = 1.0f / 60.0f;          ///< Fixed step, seconds, finite and > 0.
   int substeps = 10;                      ///< XPBD substeps per step, in [1, 1000].
@@ -64,7 +64,7 @@ struct WorldSettings {
 };
 
 /// Handle of a body in a PhysicsWorld (bodies are never removed, so handles stay valid).
-struct BodyId {
+struct RigidBodyId {
   uint32_t index = UINT32_MAX;  ///< Position in creation order.
   /// True for a handle that came from createBody().
   bool valid() const { return index != UINT32_MAX; }
@@ -121,7 +121,7 @@ struct WorldStats {
 class PhysicsWorld {
  public:
   /// Validates @p settings (throws spheremesh::Error naming the bad field).
-  explicit PhysicsWorld(const WorldSettings& settings = {});
+  explicit PhysicsWorld(const PhysicsSettings& settings = {});
   /// Frees everything it owns.
   ~PhysicsWorld();
   PhysicsWorld(const PhysicsWorld&) = delete;
@@ -129,7 +129,7 @@ class PhysicsWorld {
 
   /// Adds a body (see makeRigidBody() for the checks; throws spheremesh::Error). Mass properties
   /// are computed once per (shape, density, resolution) and shared.
-  BodyId createBody(const BodyDef& def);
+  RigidBodyId createBody(const RigidBodyDef& def);
   /// Adds a cloth (see makeCloth(); throws spheremesh::Error).
   ClothId createCloth(const ClothDef& def);
   /// Adds a deforming collider at its pose for the current time (throws spheremesh::Error).
@@ -143,11 +143,11 @@ class PhysicsWorld {
   void step();
 
   /// The body @p id (asserted valid).
-  const RigidBody& body(BodyId id) const { return bodies_[id.index]; }
+  const RigidBody& body(RigidBodyId id) const { return bodies_[id.index]; }
   /// Sets the velocity of a dynamic or kinematic body and wakes it (throws for non-finite).
-  void setBodyVelocity(BodyId id, glm::vec3 linear, glm::vec3 angular);
+  void setBodyVelocity(RigidBodyId id, glm::vec3 linear, glm::vec3 angular);
   /// Teleports a body: shape origin to @p position, rotation @p orientation; wakes it.
-  void setBodyTransform(BodyId id, glm::vec3 position, glm::quat orientation);
+  void setBodyTransform(RigidBodyId id, glm::vec3 position, glm::quat orientation);
   /// The cloth @p id.
   const Cloth& cloth(ClothId id) const { return cloths_[id.index]; }
   /// The cloth @p id, for pinning and moving particles between steps.
@@ -166,7 +166,7 @@ class PhysicsWorld {
   /// Steps taken.
   uint64_t stepCount() const { return steps_; }
   /// The settings in effect (ground normal normalised).
-  const WorldSettings& settings() const { return settings_; }
+  const PhysicsSettings& settings() const { return settings_; }
   /// Counts from the last step.
   const WorldStats& stats() const { return stats_; }
 
@@ -191,7 +191,7 @@ class PhysicsWorld {
   void solveBodyVelocities(float h);
   void updateSleep(float dt);
 
-  WorldSettings settings_;
+  PhysicsSettings settings_;
   FixedStep clock_;
   uint64_t steps_ = 0;
   std::vector<RigidBody> bodies_;

@@ -22,15 +22,15 @@
 namespace spheremesh {
 
 /// How a body moves.
-enum class BodyType : uint8_t {
+enum class RigidBodyType : uint8_t {
   Static,     ///< Never moves (scenery); infinite mass.
   Kinematic,  ///< Moves with the velocity the user sets; infinite mass, pushes others.
   Dynamic,    ///< Moved by gravity and contacts; finite mass from its solid and density.
 };
 
 /// Everything needed to create a body (Box2D-style value definition; defaults are usable).
-struct BodyDef {
-  BodyType type = BodyType::Dynamic;              ///< Static, kinematic or dynamic.
+struct RigidBodyDef {
+  RigidBodyType type = RigidBodyType::Dynamic;    ///< Static, kinematic or dynamic.
   std::shared_ptr<const Shape> shape;             ///< Required; shared, never modified.
   glm::vec3 position{0.0f};                       ///< World position of the shape's origin, m.
   glm::quat orientation{1.0f, 0.0f, 0.0f, 0.0f};  ///< Shape to world rotation (normalised).
@@ -54,7 +54,7 @@ struct BodyDef {
 /// A body owned by a PhysicsWorld. Poses are of the centre of mass; the shape's frame is the
 /// body's frame shifted by localCenter (shape point s is at position + R (s - localCenter)).
 struct RigidBody {
-  BodyType type = BodyType::Dynamic;                      ///< How it moves.
+  RigidBodyType type = RigidBodyType::Dynamic;            ///< How it moves.
   std::shared_ptr<const Shape> shape;                     ///< Its geometry (shape frame).
   glm::vec3 position{0.0f};                               ///< Centre of mass, world, m.
   glm::quat orientation{1.0f, 0.0f, 0.0f, 0.0f};          ///< Shape to world rotation.
@@ -103,7 +103,7 @@ struct RigidBody {
 /// shape, non-finite pose or velocity, a dynamic body with density <= 0 or zero volume,
 /// friction < 0, restitution outside [0, 1]), computes the mass properties for dynamic bodies
 /// and samples the collision spheres.
-RigidBody makeRigidBody(const BodyDef& def);
+RigidBody makeRigidBody(const RigidBodyDef& def);
 
 /// Collision spheres of @p mesh (see RigidBody::samples), in shape coordinates: every sphere,
 /// then for each segment and each triangle edge (each edge once) interior samples, then each
