@@ -1,6 +1,7 @@
 // Two-sided Hausdorff assessment of a sphere-mesh against a triangle mesh (seed paper,
 // section 5, Table 1), from area-uniform samples both ways and exact distances per sample.
 #include "spheremesh/assessment.h"
+#include "parallel.h"
 
 #include <cmath>
 #include <thread>
@@ -13,26 +14,7 @@ namespace spheremesh {
 
 namespace {
 
-// Runs body(i) for i in [0, n) on @p threads threads in fixed contiguous chunks. Each index
-// writes only its own output slot, so the result does not depend on the thread count.
-template <class Body>
-void parallelFor(size_t n, unsigned threads, Body&& body) {
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  const size_t workers = std::min<size_t>(threads, std::max<size_t>(1, n / 1024));
-  if (workers <= 1) {
-    for (size_t i = 0; i < n; ++i) body(i);
-    return;
-  }
-  std::vector<std::thread> pool;
-  pool.reserve(workers - 1);
-  const size_t chunk = (n + workers - 1) / workers;
-  for (size_t w = 1; w < workers; ++w)
-    pool.emplace_back([&, w] {
-      for (size_t i = w * chunk, end = std::min(n, (w + 1) * chunk); i < end; ++i) body(i);
-    });
-  for (size_t i = 0, end = std::min(n, chunk); i < end; ++i) body(i);
-  for (std::thread& t : pool) t.join();
-}
+using detail::parallelFor;
 
 // Fills the statistics: max over every counted point, mean and RMS over the area-uniform ones
 // (indices >= firstUniform) unless there are none, in which case over all counted points.

@@ -3,6 +3,7 @@
 // project heuristic, whose density depends on how elements overlap, by rejection sampling of
 // the part surfaces, whose density is uniform by area by construction.
 #include "spheremesh/sampling.h"
+#include "parallel.h"
 
 #include <algorithm>
 #include <array>
@@ -32,28 +33,7 @@ uint64_t rotl(uint64_t x, int k) {
 
 using dvec3 = glm::dvec3;
 
-// Runs body(i) for i in [0, n) on @p threads threads (0: the hardware count) in fixed
-// contiguous chunks; each index writes only its own slot, so results do not depend on the
-// thread count. (assessment.cpp has the same helper; a shared private header would be its
-// home once the runtime has one.)
-template <class Body>
-void parallelFor(size_t n, unsigned threads, Body&& body) {
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  const size_t workers = std::min<size_t>(threads, std::max<size_t>(1, n / 1024));
-  if (workers <= 1) {
-    for (size_t i = 0; i < n; ++i) body(i);
-    return;
-  }
-  std::vector<std::thread> pool;
-  pool.reserve(workers - 1);
-  const size_t chunk = (n + workers - 1) / workers;
-  for (size_t w = 1; w < workers; ++w)
-    pool.emplace_back([&, w] {
-      for (size_t i = w * chunk, end = std::min(n, (w + 1) * chunk); i < end; ++i) body(i);
-    });
-  for (size_t i = 0, end = std::min(n, chunk); i < end; ++i) body(i);
-  for (std::thread& t : pool) t.join();
-}
+using detail::parallelFor;
 
 // Index of the entry of a cumulative table (strictly increasing where the weight is > 0) that
 // u in [0, total) falls into; zero-weight entries are never returned.
