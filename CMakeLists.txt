@@ -29,6 +29,11 @@ endif()
 if(SPHEREMESH_WERROR)
   add_compile_options(-Werror)
 endif()
+if(SPHEREMESH_FUZZ)
+  # Coverage instrumentation for every library the fuzz targets reach, not only the targets'
+  # own files: without it libFuzzer mutates almost blind (coverage 25 instead of 1864).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(SPHEREMESH_SANITIZE)
   add_compile_options(-fsanitize=${SPHEREMESH_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${SPHEREMESH_SANITIZE})

@@ -1,4 +1,4 @@
-// Triangle-mesh input (OBJ, OFF, PLY, STL through OpenMesh; glTF through the runtime) and
+// Triangle-mesh input (OBJ, OFF, PLY, STL and glTF through the runtime's readers) and
 // preparation: welding, degenerate faces, orientation, non-manifold input, pre-decimation.
 #include <cmath>
 #include <filesystem>

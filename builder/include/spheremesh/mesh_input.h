@@ -1,8 +1,9 @@
 #pragma once
 /// @file mesh_input.h
-/// Reading a triangle mesh from a file (OBJ, OFF, PLY, STL through OpenMesh; glTF/GLB through
-/// the runtime's glTF reader) and preparing it for the builder: welding, dropping degenerate
-/// faces, optional pre-decimation. No OpenMesh type appears here.
+/// Reading a triangle mesh from a file (OBJ, OFF, PLY, STL, glTF/GLB through the runtime's
+/// fuzzed parsers in triangle_mesh_io.h) and preparing it for the builder: welding, dropping
+/// degenerate faces, optional pre-decimation (OpenMesh's decimater). No OpenMesh type appears
+/// here.
 
 #include <cstddef>
 #include <string>

@@ -1,8 +1,8 @@
 #pragma once
 /// @file triangle_mesh.h
 /// A plain indexed triangle mesh: the input the builder consumes and the target the assessment
-/// measures against. No connectivity structure; readers live in the builder (OpenMesh) and in
-/// gltf_io.h (tinygltf).
+/// measures against. No connectivity structure; readers are in triangle_mesh_io.h (OBJ, OFF,
+/// PLY, STL) and gltf_io.h (tinygltf).
 
 #include <string>
 #include <vector>
