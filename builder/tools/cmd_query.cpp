@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -14,6 +14,7 @@
 
 #include "cli.h"
 #include "spheremesh/error.h"
+#include "spheremesh/file_util.h"
 #include "spheremesh/raycast.h"
 #include "spheremesh/shape.h"
 #include "spheremesh/sphere_mesh_io.h"
@@ -45,8 +46,8 @@ struct Row {
 };
 
 std::vector<Row> readRows(const std::string& path, size_t want, const char* what) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot open");
+  // readFile names the problem (no such file, a directory, unreadable) as every command does.
+  std::istringstream in(readFile(path));
   std::vector<Row> rows;
   std::string line;
   for (size_t lineNo = 1; std::getline(in, line); ++lineNo) {

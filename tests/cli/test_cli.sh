@@ -103,5 +103,23 @@ expect_fail "convert-unknown-output-ext" "extension|format" "$tool" convert ref.
 [ ! -e out.xyz ] && ok || bad "unknown output extension left a file"
 ls -a | grep -q '\.tmp' && bad "temporary files left: $(ls -a | grep tmp)" || ok
 
+# --- query: exact answers on the reference model (sphere 0: centre 0, radius 1)
+printf '3 0 0\n# comment\n\n0 0 0\n' >points.txt
+expect_ok "query-points" "$tool" query ref.sphere-mesh --points points.txt
+[ "$(wc -l <out.txt)" -eq 2 ] && ok || bad "query prints one line per point: $(cat out.txt)"
+awk 'NR==1 { exit !($1 > 0.49 && $1 < 0.51) }' out.txt && ok || bad "query distance at (3,0,0) is 0.5: $(head -1 out.txt)"
+awk 'NR==2 { exit !($1 < -0.99 && $1 > -1.01) }' out.txt && ok || bad "query depth at the centre is -1: $(sed -n 2p out.txt)"
+printf -- '-5 0 0 1 0 0\n0 0 0 0 0 1\n0 -9 9 0 0 1\n' >rays.txt
+expect_ok "query-rays" "$tool" query ref.sphere-mesh --rays rays.txt
+awk 'NR==1 { exit !($1 > 3.99 && $1 < 4.01 && $NF == "enter") }' out.txt && ok || bad "ray from -5 enters at t=4: $(head -1 out.txt)"
+sed -n 2p out.txt | grep -q "exit$" && ok || bad "ray from inside reports its exit: $(sed -n 2p out.txt)"
+sed -n 3p out.txt | grep -q "miss" && ok || bad "ray far away misses: $(sed -n 3p out.txt)"
+printf '1 2\n' >badpoints.txt
+expect_fail "query-bad-line" "badpoints.txt:1" "$tool" query ref.sphere-mesh --points badpoints.txt
+printf '0 0 0 0 0 nan\n' >badrays.txt
+expect_fail "query-nan-ray" "badrays.txt:1" "$tool" query ref.sphere-mesh --rays badrays.txt
+expect_fail "query-missing-points" "no such file" "$tool" query ref.sphere-mesh --points nothere.txt
+expect_fail "query-needs-input" "points|rays" "$tool" query ref.sphere-mesh
+
 echo "cli: $pass passed, $fail failed"
 [ $fail -eq 0 ]
