@@ -208,7 +208,8 @@ struct Camel {
 const Camel& camel() {
   static const Camel c = [] {
     Camel c;
-    c.mesh = fixtures::readObj(std::string(SPHEREMESH_SHARED_MESHES) + "/camel-reference-4040.obj");
+    c.mesh =
+        fixtures::readMesh(std::string(SPHEREMESH_SHARED_MESHES) + "/camel-reference-4040.obj");
     c.ok = !c.mesh.triangles.empty();
     if (!c.ok) return c;
     BuildSettings settings;
