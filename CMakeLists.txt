@@ -48,6 +48,9 @@ endif()
 add_subdirectory(runtime)
 if(SPHEREMESH_BUILD_BUILDER)
   add_subdirectory(builder)
+  # The editor's model is GL-free: built with the builder, so its unit tests and its script
+  # fuzzer run in the sanitizer and fuzz builds too, which leave the GUI out.
+  add_subdirectory(editor/editor)
 endif()
 if(SPHEREMESH_BUILD_GUI)
   find_package(OpenGL)

@@ -16,10 +16,9 @@ add_executable(spheremesh-viewer-glcheck viewer_gl_check.cpp)
 target_link_libraries(spheremesh-viewer-glcheck PRIVATE SphereMesh::viewer)
 
 # The editor (issue 8): its GL-free model in editor/editor/ (SphereMesh::editor_core, with the
-# tests/test_editor_* unit tests) and the program spheremesh-edit, beside `spheremesh` so that
-# `spheremesh edit ...` runs it. Both need the builder's collapse and SQEM.
-if(TARGET SphereMesh::builder)
-  add_subdirectory(editor)
+# tests/test_editor_* unit tests; added by the root CMakeLists with the builder, GUI or not) and
+# the program spheremesh-edit, beside `spheremesh` so that `spheremesh edit ...` runs it.
+if(TARGET SphereMesh::editor_core)
   add_executable(spheremesh-edit edit_main.cpp)
   target_link_libraries(spheremesh-edit PRIVATE SphereMesh::editor_core SphereMesh::viewer)
   set_target_properties(spheremesh-edit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/builder)

@@ -11,11 +11,18 @@ foreach(src ${test_sources})
   if(name MATCHES "^test_builder" AND NOT TARGET SphereMesh::builder)
     continue()
   endif()
+  # Likewise the editor model's tests (test_editor_*), built whenever the builder is.
+  if(name MATCHES "^test_editor" AND NOT TARGET SphereMesh::editor_core)
+    continue()
+  endif()
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE SphereMesh::runtime GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/runtime/src)
   if(name MATCHES "^test_builder")
     target_link_libraries(${name} PRIVATE SphereMesh::builder)
+  endif()
+  if(name MATCHES "^test_editor")
+    target_link_libraries(${name} PRIVATE SphereMesh::editor_core)
   endif()
   target_compile_definitions(${name} PRIVATE
     SPHEREMESH_SHARED_MESHES="${CMAKE_SOURCE_DIR}/../shared/meshes"

@@ -3,7 +3,6 @@
 // undo/redo restoring bit for bit after seeded random sequences of operations.
 #include <gtest/gtest.h>
 
-#if __has_include(<spheremesh/editor/document.h>)
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -395,8 +394,3 @@ TEST(EditorDocument, SaveEveryFormatRoundTrips) {
   EXPECT_THROW(d.save(dir + "/editor_save.txt"), Error);
 }
 
-#else
-TEST(EditorDocument, SkippedWithoutEditorModel) {
-  GTEST_SKIP() << "editor model not built";
-}
-#endif

@@ -4,7 +4,6 @@
 // result equals the direct measurement).
 #include <gtest/gtest.h>
 
-#if __has_include(<spheremesh/editor/script.h>)
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -254,8 +253,3 @@ TEST(EditorFigures, BackgroundEqualsDirectMeasurement) {
   EXPECT_FALSE(measure(*target, SphereMesh{}, 100).error.empty());
 }
 
-#else
-TEST(EditorScript, SkippedWithoutEditorModel) {
-  GTEST_SKIP() << "editor model not built";
-}
-#endif

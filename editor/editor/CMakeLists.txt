@@ -8,17 +8,3 @@ target_include_directories(spheremesh_editor_core PUBLIC ${CMAKE_CURRENT_SOURCE_
 find_package(Threads REQUIRED)
 target_link_libraries(spheremesh_editor_core PUBLIC SphereMesh::builder SphereMesh::runtime
                       Threads::Threads)
-
-# tests/test_editor_*.cpp are created by tests/CMakeLists.txt with the runtime only; once every
-# directory is read, hand them the editor model too (they compile to a skip without it, as they
-# test __has_include).
-function(spheremesh_link_editor_tests)
-  file(GLOB editor_tests ${CMAKE_SOURCE_DIR}/tests/test_editor_*.cpp)
-  foreach(src ${editor_tests})
-    get_filename_component(name ${src} NAME_WE)
-    if(TARGET ${name})
-      target_link_libraries(${name} PRIVATE SphereMesh::editor_core)
-    endif()
-  endforeach()
-endfunction()
-cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL spheremesh_link_editor_tests)
