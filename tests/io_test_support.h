@@ -26,8 +26,9 @@ namespace spheremesh::testing {
 // A finite float from random bits, so round trips meet every exponent and odd mantissa.
 inline float randomBitsFloat(std::mt19937& rng) {
   for (;;) {
-    float f = std::bit_cast<float>(static_cast<uint32_t>(rng()));
-    if (std::isfinite(f)) return f;
+    // Tested on the exponent bits: comparing a NaN would raise the trapped FE_INVALID.
+    const uint32_t bits = static_cast<uint32_t>(rng());
+    if (((bits >> 23) & 0xffu) != 0xffu) return std::bit_cast<float>(bits);
   }
 }
 

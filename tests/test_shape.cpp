@@ -16,6 +16,7 @@
 #include "spheremesh/bvh.h"
 #include "spheremesh/error.h"
 #include "spheremesh/shape.h"
+#include "fp_traps.h"
 
 namespace spheremesh {
 namespace {
@@ -295,6 +296,7 @@ TEST(Shape, PointShapeAndNanQueries) {
   EXPECT_EQ(shape.signedDistance({1, 2, 3}), 0.0f);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   Shape small(randomMesh(9), {.candidateGrid = true});
+  test_support::FpTrapsOff nanOnPurpose;  // a NaN query raises FE_INVALID by definition
   EXPECT_FALSE(std::isfinite(small.signedDistance({nan, 0, 0})));
   EXPECT_FALSE(std::isfinite(small.closest({0, nan, 0}).distance));
 }

@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "spheremesh/sampling.h"
+#include "fp_traps.h"
 
 namespace spheremesh {
 namespace {
@@ -233,6 +234,7 @@ TEST(TriangleMeshDistance, DegenerateEmptyMeshAnswersNoTriangle) {
 TEST(TriangleMeshDistance, DegenerateNonFiniteQueryAnswersNoTriangle) {
   const TriangleMeshDistance tmd(randomSoup(24, 10));
   const float nan = std::numeric_limits<float>::quiet_NaN();
+  test_support::FpTrapsOff nanOnPurpose;  // a NaN query raises FE_INVALID by definition
   EXPECT_EQ(tmd.nearest({nan, 0, 0}).triangle, UINT32_MAX);
 }
 

@@ -137,16 +137,23 @@ double TriangleBvh::firstHit(const glm::dvec3& o, const glm::dvec3& d, double tM
                              uint32_t skipVertex) const {
   double best = INFINITY;
   if (nodes_.empty()) return best;
-  const glm::dvec3 inv(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
+  // An axis the ray runs parallel to gets no reciprocal: it would be infinite, and 0 * inf a
+  // NaN (the tests trap both); the slab test handles that axis by position alone.
+  const glm::bvec3 parallel(std::abs(d.x) < 1e-300, std::abs(d.y) < 1e-300, std::abs(d.z) < 1e-300);
+  const glm::dvec3 inv(parallel.x ? 0.0 : 1.0 / d.x, parallel.y ? 0.0 : 1.0 / d.y,
+                       parallel.z ? 0.0 : 1.0 / d.z);
   std::vector<uint32_t> stack;
   stack.reserve(64);
   stack.push_back(0);
   while (!stack.empty()) {
     const Node& n = nodes_[stack.back()];
     stack.pop_back();
-    // Slab test; NaN from 0 * inf (ray in a slab plane) compares false and is kept.
     double t0 = tMin, t1 = best;
     for (int a = 0; a < 3; ++a) {
+      if (parallel[a]) {
+        if (o[a] < n.lo[a] || o[a] > n.hi[a]) t0 = INFINITY;  // outside this slab: a miss
+        continue;
+      }
       double ta = (n.lo[a] - o[a]) * inv[a], tb = (n.hi[a] - o[a]) * inv[a];
       if (ta > tb) std::swap(ta, tb);
       if (ta > t0) t0 = ta;
@@ -166,7 +173,8 @@ double TriangleBvh::firstHit(const glm::dvec3& o, const glm::dvec3& d, double tM
       const glm::dvec3 e1 = positions_[t[1]] - p0, e2 = positions_[t[2]] - p0;
       const glm::dvec3 pv = glm::cross(d, e2);
       const double det = glm::dot(e1, pv);
-      if (std::abs(det) < 1e-300) continue;
+      // Parallel to the triangle, relative to its size, so 1 / det stays far from overflow.
+      if (std::abs(det) <= 1e-14 * glm::length(e1) * glm::length(pv)) continue;
       const double invDet = 1.0 / det;
       const glm::dvec3 tv = o - p0;
       const double u = glm::dot(tv, pv) * invDet;

@@ -88,7 +88,9 @@ Bvh Bvh::build(std::span<const Aabb> boxes, const BvhSettings& settings) {
   if (bvh.items_.empty()) return bvh;
   Builder b{boxes, settings, {}, bvh.items_, bvh.nodes_, {}};
   b.centroids.resize(boxes.size());
-  for (uint32_t i = 0; i < boxes.size(); ++i) b.centroids[i] = boxes[i].center();
+  // An empty box has no centre (inf - inf); it is never an item, so any value will do.
+  for (uint32_t i = 0; i < boxes.size(); ++i)
+    b.centroids[i] = boxes[i].empty() ? glm::vec3(0.0f) : boxes[i].center();
   b.rightArea.resize(bvh.items_.size() + 1);
   bvh.nodes_.reserve(2 * bvh.items_.size());
   b.build(0, static_cast<uint32_t>(bvh.items_.size()), 0);
