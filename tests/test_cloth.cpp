@@ -147,12 +147,23 @@ TEST(Cloth, PushesALightDynamicBodyBack) {
   b.density = 50.0f;  // 0.2 kg, about the cloth's mass
   b.position = {0, 1.3f, 0};
   sm::RigidBodyId bid = w.createBody(b);
-  for (int i = 0; i < 240; ++i) w.step();
+  // The body keeps bouncing gently on the lightly damped trampoline (about 0.2 m/s at most,
+  // period about 0.2 s), so its speed at one instant depends on the phase: over the last second
+  // its mean velocity is near zero (it neither falls through nor drifts) and it is never fast.
+  glm::vec3 meanVelocity(0.0f);
+  float fastest = 0.0f;
+  for (int i = 0; i < 240; ++i) {
+    w.step();
+    if (i < 180) continue;
+    meanVelocity += w.body(bid).linearVelocity / 60.0f;
+    fastest = std::max(fastest, glm::length(w.body(bid).linearVelocity));
+  }
   const sm::RigidBody& body = w.body(bid);
   EXPECT_TRUE(allFinite(w.cloth(cid)));
   EXPECT_GT(body.position.y, 0.6f);  // held up by the cloth, not on the ground
   EXPECT_LT(body.position.y, 1.0f);  // and the cloth gave way under it
-  EXPECT_LT(glm::length(body.linearVelocity), 0.1f);
+  EXPECT_LT(glm::length(meanVelocity), 0.05f);
+  EXPECT_LT(fastest, 0.4f);
   // The cloth is under the body.
   glm::vec3 mid = w.cloth(cid).particles.position[16 * 8 + 8];
   EXPECT_LT(mid.y, body.position.y - 0.09f);

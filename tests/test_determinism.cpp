@@ -29,7 +29,7 @@ TEST(Determinism, ClothSceneHashIsPinned) {
   uint64_t a = run(sm::demo::Scene::Cloth, 90), b = run(sm::demo::Scene::Cloth, 90);
   std::printf("cloth hash %016llx\n", (unsigned long long)a);
   EXPECT_EQ(a, b);
-  EXPECT_EQ(a, 0x9b3b8eb8353f581eull);
+  EXPECT_EQ(a, 0xc7b6c5c3fc301825ull);
 }
 
 TEST(Determinism, AnimatedClothSceneHashIsPinned) {
@@ -37,7 +37,7 @@ TEST(Determinism, AnimatedClothSceneHashIsPinned) {
   uint64_t b = run(sm::demo::Scene::AnimatedCloth, 90);
   std::printf("animated cloth hash %016llx\n", (unsigned long long)a);
   EXPECT_EQ(a, b);
-  EXPECT_EQ(a, 0x1d74de4f3e7d59eeull);
+  EXPECT_EQ(a, 0x7869eac07022a322ull);
 }
 
 TEST(Determinism, RigidSceneHashIsPinned) {

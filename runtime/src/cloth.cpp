@@ -1,16 +1,31 @@
 // Cloth: XPBD distance constraints (Macklin et al. 2016) of three kinds with their own
 // compliance; bending as the distance across each interior edge (Müller et al. 2007, section 4.2
 // names this the simpler alternative to the dihedral constraint; it is cheap and stable).
+// Constraints are solved colour by colour (no two in a colour share a particle), four at a time
+// in SSE or AVX lanes; a colour's result does not depend on the order within it, so the pass is the
+// same Gauss-Seidel sweep whichever lane width computes it.
 
 #include "spheremesh/cloth.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <map>
+#include <span>
 #include <string>
 #include <utility>
 
 #include <glm/geometric.hpp>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define SPHEREMESH_CLOTH_AVX 1
+#else
+#define SPHEREMESH_CLOTH_AVX 0
+#endif
 
 #include "spheremesh/error.h"
 
@@ -24,6 +39,202 @@ bool finite(glm::vec3 v) {
 
 bool nonNegative(float v) {
   return std::isfinite(v) && v >= 0.0f;
+}
+
+// Greedy colouring in definition order (deterministic): each constraint takes the lowest colour
+// that neither of its particles has yet.
+ConstraintBatches colour(std::span<const DistanceConstraint> cs, uint32_t particleCount) {
+  std::vector<uint32_t> colourOf(cs.size());
+  std::vector<uint64_t> low(particleCount, 0);          // colours 0..63 used, per particle
+  std::vector<std::vector<uint8_t>> high;               // colours 64.. (dense meshes only)
+  uint32_t colours = 0;
+  for (size_t k = 0; k < cs.size(); ++k) {
+    uint32_t a = cs[k].a, b = cs[k].b;
+    uint64_t used = low[a] | low[b];
+    uint32_t c;
+    if (used != ~0ull) {
+      c = uint32_t(std::countr_one(used));
+      low[a] |= 1ull << c;
+      low[b] |= 1ull << c;
+    } else {
+      c = 64;
+      for (;; ++c) {
+        if (c - 64 == high.size()) high.emplace_back(particleCount, 0);
+        std::vector<uint8_t>& u = high[c - 64];
+        if (!u[a] && !u[b]) {
+          u[a] = u[b] = 1;
+          break;
+        }
+      }
+    }
+    colourOf[k] = c;
+    colours = std::max(colours, c + 1);
+  }
+  std::vector<uint32_t> count(colours, 0);
+  for (uint32_t c : colourOf) ++count[c];
+  ConstraintBatches out;
+  out.spare = particleCount;
+  out.colourStart.assign(colours + 1, 0);
+  for (uint32_t c = 0; c < colours; ++c)
+    out.colourStart[c + 1] = out.colourStart[c] + (count[c] + 7) / 8 * 8;
+  const uint32_t slots = out.colourStart[colours];
+  out.a.assign(slots, particleCount);
+  out.b.assign(slots, particleCount);
+  out.restLength.assign(slots, 0.0f);
+  std::vector<uint32_t> next(out.colourStart.begin(), out.colourStart.end() - 1);
+  for (size_t k = 0; k < cs.size(); ++k) {
+    uint32_t s = next[colourOf[k]]++;
+    out.a[s] = cs[k].a;
+    out.b[s] = cs[k].b;
+    out.restLength[s] = cs[k].restLength;
+  }
+  return out;
+}
+
+// One XPBD pass over every slot of @p cb on positions-with-inverse-mass @p x: per slot
+// f = (rest - len) / ((w_a + w_b + alpha~) len), x_a += w_a f d, x_b -= w_b f d, skipped when
+// w_a + w_b + alpha~ <= 0 or len < 1e-12 (coincident: no direction). Padding slots join the
+// spare particle to itself: len = 0, skipped. Three versions of the same IEEE operations in the
+// same order (no fused multiply-add, no approximate reciprocal), so all give identical bits and
+// the state hash does not depend on which one the CPU runs.
+[[maybe_unused]] void solveBatchesScalar(glm::vec4* x, const ConstraintBatches& cb, float alphaTilde) {
+  const uint32_t* A = cb.a.data();
+  const uint32_t* B = cb.b.data();
+  const float* R = cb.restLength.data();
+  for (size_t k = 0, slots = cb.a.size(); k < slots; ++k) {
+    glm::vec4& pa = x[A[k]];
+    glm::vec4& pb = x[B[k]];
+    float dx = pa.x - pb.x, dy = pa.y - pb.y, dz = pa.z - pb.z;
+    float len = std::sqrt((dx * dx + dy * dy) + dz * dz);
+    float wSum = (pa.w + pb.w) + alphaTilde;
+    if (!(wSum > 0.0f) || !(len >= 1e-12f)) continue;
+    float f = (R[k] - len) / (wSum * len);
+    float fa = pa.w * f, fb = pb.w * f;
+    pa.x += fa * dx, pa.y += fa * dy, pa.z += fa * dz;
+    pb.x -= fb * dx, pb.y -= fb * dy, pb.z -= fb * dz;
+  }
+}
+
+#if defined(__SSE2__)
+void solveBatchesSse(glm::vec4* x, const ConstraintBatches& cb, float alphaTilde) {
+  const uint32_t* A = cb.a.data();
+  const uint32_t* B = cb.b.data();
+  const float* R = cb.restLength.data();
+  const __m128 alpha = _mm_set1_ps(alphaTilde), tiny = _mm_set1_ps(1e-12f);
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+  for (size_t k = 0, slots = cb.a.size(); k < slots; k += 4) {
+    float* pa[4] = {&x[A[k]].x, &x[A[k + 1]].x, &x[A[k + 2]].x, &x[A[k + 3]].x};
+    float* pb[4] = {&x[B[k]].x, &x[B[k + 1]].x, &x[B[k + 2]].x, &x[B[k + 3]].x};
+    __m128 ax = _mm_loadu_ps(pa[0]), ay = _mm_loadu_ps(pa[1]), az = _mm_loadu_ps(pa[2]),
+           aw = _mm_loadu_ps(pa[3]);
+    __m128 bx = _mm_loadu_ps(pb[0]), by = _mm_loadu_ps(pb[1]), bz = _mm_loadu_ps(pb[2]),
+           bw = _mm_loadu_ps(pb[3]);
+    _MM_TRANSPOSE4_PS(ax, ay, az, aw);
+    _MM_TRANSPOSE4_PS(bx, by, bz, bw);
+    __m128 dx = _mm_sub_ps(ax, bx), dy = _mm_sub_ps(ay, by), dz = _mm_sub_ps(az, bz);
+    __m128 len = _mm_sqrt_ps(
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz)));
+    __m128 wSum = _mm_add_ps(_mm_add_ps(aw, bw), alpha);
+    __m128 valid = _mm_and_ps(_mm_cmpgt_ps(wSum, zero), _mm_cmpge_ps(len, tiny));
+    // Skipped lanes divide by 1 (not 0: no FP exception is raised, traps stay usable).
+    __m128 denom = _mm_or_ps(_mm_and_ps(valid, _mm_mul_ps(wSum, len)), _mm_andnot_ps(valid, one));
+    __m128 f = _mm_and_ps(_mm_div_ps(_mm_sub_ps(_mm_loadu_ps(R + k), len), denom), valid);
+    __m128 fa = _mm_mul_ps(aw, f), fb = _mm_mul_ps(bw, f);
+    ax = _mm_add_ps(ax, _mm_mul_ps(fa, dx));
+    ay = _mm_add_ps(ay, _mm_mul_ps(fa, dy));
+    az = _mm_add_ps(az, _mm_mul_ps(fa, dz));
+    bx = _mm_sub_ps(bx, _mm_mul_ps(fb, dx));
+    by = _mm_sub_ps(by, _mm_mul_ps(fb, dy));
+    bz = _mm_sub_ps(bz, _mm_mul_ps(fb, dz));
+    _MM_TRANSPOSE4_PS(ax, ay, az, aw);  // the w lanes come back unchanged
+    _MM_TRANSPOSE4_PS(bx, by, bz, bw);
+    _mm_storeu_ps(pa[0], ax);
+    _mm_storeu_ps(pa[1], ay);
+    _mm_storeu_ps(pa[2], az);
+    _mm_storeu_ps(pa[3], aw);
+    _mm_storeu_ps(pb[0], bx);
+    _mm_storeu_ps(pb[1], by);
+    _mm_storeu_ps(pb[2], bz);
+    _mm_storeu_ps(pb[3], bw);
+  }
+}
+#endif
+
+#if SPHEREMESH_CLOTH_AVX
+// Eight slots at once: slot k + i in the low half of register i, slot k + 4 + i in the high
+// half, and the SSE transpose done in both 128-bit halves. "avx" only: no FMA contraction.
+#define SM_AVX __attribute__((target("avx")))
+SM_AVX inline __m256 load2(const glm::vec4* x, uint32_t lo, uint32_t hi) {
+  return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(&x[lo].x)),
+                              _mm_loadu_ps(&x[hi].x), 1);
+}
+SM_AVX inline void store2(glm::vec4* x, uint32_t lo, uint32_t hi, __m256 v) {
+  _mm_storeu_ps(&x[lo].x, _mm256_castps256_ps128(v));
+  _mm_storeu_ps(&x[hi].x, _mm256_extractf128_ps(v, 1));
+}
+SM_AVX inline void transpose(__m256& r0, __m256& r1, __m256& r2, __m256& r3) {
+  __m256 t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpacklo_ps(r2, r3);
+  __m256 t2 = _mm256_unpackhi_ps(r0, r1), t3 = _mm256_unpackhi_ps(r2, r3);
+  r0 = _mm256_shuffle_ps(t0, t1, 0x44);
+  r1 = _mm256_shuffle_ps(t0, t1, 0xEE);
+  r2 = _mm256_shuffle_ps(t2, t3, 0x44);
+  r3 = _mm256_shuffle_ps(t2, t3, 0xEE);
+}
+SM_AVX void solveBatchesAvx(glm::vec4* x, const ConstraintBatches& cb, float alphaTilde) {
+  const uint32_t* A = cb.a.data();
+  const uint32_t* B = cb.b.data();
+  const float* R = cb.restLength.data();
+  const __m256 alpha = _mm256_set1_ps(alphaTilde), tiny = _mm256_set1_ps(1e-12f);
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+  for (size_t k = 0, slots = cb.a.size(); k < slots; k += 8) {
+    const uint32_t* a = A + k;
+    const uint32_t* b = B + k;
+    __m256 ax = load2(x, a[0], a[4]), ay = load2(x, a[1], a[5]), az = load2(x, a[2], a[6]),
+           aw = load2(x, a[3], a[7]);
+    __m256 bx = load2(x, b[0], b[4]), by = load2(x, b[1], b[5]), bz = load2(x, b[2], b[6]),
+           bw = load2(x, b[3], b[7]);
+    transpose(ax, ay, az, aw);
+    transpose(bx, by, bz, bw);
+    __m256 dx = _mm256_sub_ps(ax, bx), dy = _mm256_sub_ps(ay, by), dz = _mm256_sub_ps(az, bz);
+    __m256 len = _mm256_sqrt_ps(_mm256_add_ps(
+        _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy)), _mm256_mul_ps(dz, dz)));
+    __m256 wSum = _mm256_add_ps(_mm256_add_ps(aw, bw), alpha);
+    __m256 valid = _mm256_and_ps(_mm256_cmp_ps(wSum, zero, _CMP_GT_OS),
+                                 _mm256_cmp_ps(len, tiny, _CMP_GE_OS));
+    __m256 denom = _mm256_blendv_ps(one, _mm256_mul_ps(wSum, len), valid);
+    __m256 f = _mm256_and_ps(_mm256_div_ps(_mm256_sub_ps(_mm256_loadu_ps(R + k), len), denom),
+                             valid);
+    __m256 fa = _mm256_mul_ps(aw, f), fb = _mm256_mul_ps(bw, f);
+    ax = _mm256_add_ps(ax, _mm256_mul_ps(fa, dx));
+    ay = _mm256_add_ps(ay, _mm256_mul_ps(fa, dy));
+    az = _mm256_add_ps(az, _mm256_mul_ps(fa, dz));
+    bx = _mm256_sub_ps(bx, _mm256_mul_ps(fb, dx));
+    by = _mm256_sub_ps(by, _mm256_mul_ps(fb, dy));
+    bz = _mm256_sub_ps(bz, _mm256_mul_ps(fb, dz));
+    transpose(ax, ay, az, aw);
+    transpose(bx, by, bz, bw);
+    store2(x, a[0], a[4], ax);
+    store2(x, a[1], a[5], ay);
+    store2(x, a[2], a[6], az);
+    store2(x, a[3], a[7], aw);
+    store2(x, b[0], b[4], bx);
+    store2(x, b[1], b[5], by);
+    store2(x, b[2], b[6], bz);
+    store2(x, b[3], b[7], bw);
+  }
+}
+#endif
+
+void solveBatches(glm::vec4* x, const ConstraintBatches& cb, float alphaTilde) {
+#if SPHEREMESH_CLOTH_AVX
+  static const bool avx = __builtin_cpu_supports("avx");
+  if (avx) return solveBatchesAvx(x, cb, alphaTilde);
+#endif
+#if defined(__SSE2__)
+  solveBatchesSse(x, cb, alphaTilde);
+#else
+  solveBatchesScalar(x, cb, alphaTilde);
+#endif
 }
 
 }  // namespace
@@ -72,10 +283,25 @@ void Cloth::setPosition(uint32_t i, glm::vec3 p) {
   particles.previous[i] = p;
 }
 
+void Cloth::rebuildBatches() {
+  const uint32_t n = uint32_t(particles.size());
+  batches = {colour(stretch, n), colour(shear, n), colour(bend, n)};
+  scratch.assign(n + 1, glm::vec4(0.0f));
+}
+
 void Cloth::solveConstraints(float h) {
-  solveDistanceConstraints(particles, stretch, stretchCompliance, h);
-  solveDistanceConstraints(particles, shear, shearCompliance, h);
-  solveDistanceConstraints(particles, bend, bendCompliance, h);
+  const size_t n = particles.size();
+  if (batches[0].spare != n || scratch.size() != n + 1) rebuildBatches();
+  glm::vec4* x = scratch.data();
+  const glm::vec3* p = particles.position.data();
+  const float* w = particles.inverseMass.data();
+  for (size_t i = 0; i < n; ++i) x[i] = glm::vec4(p[i], w[i]);
+  const float invH2 = 1.0f / (h * h);
+  solveBatches(x, batches[0], stretchCompliance * invH2);
+  solveBatches(x, batches[1], shearCompliance * invH2);
+  solveBatches(x, batches[2], bendCompliance * invH2);
+  glm::vec3* out = particles.position.data();
+  for (size_t i = 0; i < n; ++i) out[i] = glm::vec3(x[i]);
 }
 
 Cloth makeCloth(const ClothDef& def) {
@@ -158,6 +384,7 @@ Cloth makeCloth(const ClothDef& def) {
   c.damping = def.damping;
   c.staticFriction = def.staticFriction;
   c.dynamicFriction = def.dynamicFriction;
+  c.rebuildBatches();
   return c;
 }
 

@@ -69,13 +69,24 @@ Aabb expand(Aabb b, float m) {
   return b;
 }
 
-// Nearest primitive of @p shape to @p p if its signed distance is below @p limit.
+// Nearest primitive of @p shape to @p p if its signed distance is below @p limit. A @p hint
+// (last step's winner, say) is measured first: when it is within the limit its distance becomes
+// the traversal's bound, which prunes nearly every box; anything strictly nearer still wins.
 bool nearestWithin(const Shape& shape, glm::vec3 p, float limit, ClosestPoint* out,
-                   uint32_t* primitive) {
+                   uint32_t* primitive, uint32_t hint = UINT32_MAX) {
   const std::vector<Primitive>& prims = shape.primitives();
   uint32_t winner = UINT32_MAX;
+  if (hint < prims.size()) {
+    float d = signedDistance(prims[hint], p);
+    if (d < limit) {
+      limit = d;
+      winner = hint;
+    }
+  }
+  uint32_t found = UINT32_MAX;
   shape.bvh().nearest(
-      p, [&](uint32_t i, float) { return signedDistance(prims[i], p); }, limit, &winner);
+      p, [&](uint32_t i, float) { return signedDistance(prims[i], p); }, limit, &found);
+  if (found != UINT32_MAX) winner = found;
   if (winner == UINT32_MAX) return false;
   *out = closest(prims[winner], p);
   if (primitive) *primitive = winner;
@@ -135,11 +146,27 @@ struct PhysicsWorld::RigidContact {
   bool touched = false;
 };
 
-// A cloth particle against the ground, a body or a deforming collider.
+// A cloth particle against a fixed plane dot(normal, x) = offset: the ground, or the tangent plane
+// of a static body found at detection (a static body never moves, so its body-frame plane is a
+// world plane for the whole step). Kept apart from ParticleContact: small and branch-free.
+struct PhysicsWorld::PlaneContact {
+  uint32_t cloth = 0, particle = 0;
+  glm::vec3 normal{0.0f};
+  float offset = 0.0f;
+  float staticFriction = 0.0f, dynamicFriction = 0.0f;
+};
+
+// Last step's nearest body and collider primitive of a particle (a detection hint only).
+struct PhysicsWorld::ParticleHint {
+  uint32_t body = UINT32_MAX, bodyPrimitive = UINT32_MAX;
+  uint32_t collider = UINT32_MAX, colliderPrimitive = UINT32_MAX;
+};
+
+// A cloth particle against a moving body or a deforming collider.
 struct PhysicsWorld::ParticleContact {
-  enum class Kind : uint8_t { Ground, Body, Deforming };
+  enum class Kind : uint8_t { Body, Deforming };
   uint32_t cloth = 0, particle = 0, index = 0;
-  Kind kind = Kind::Ground;
+  Kind kind = Kind::Body;
   glm::vec3 anchor{0.0f};  // body-local surface point, or deforming world point at step end
   glm::vec3 normal{0.0f};  // body-local, or world
   glm::vec3 surfaceVelocity{0.0f};  // deforming only
@@ -422,9 +449,13 @@ void PhysicsWorld::detectBodyContacts(float dt) {
 
 void PhysicsWorld::detectParticleContacts(float dt) {
   particleContacts_.clear();
+  planeContacts_.clear();
+  particleHints_.resize(cloths_.size());
   for (uint32_t ci = 0; ci < cloths_.size(); ++ci) {
     Cloth& cloth = cloths_[ci];
     const Particles& ps = cloth.particles;
+    std::vector<ParticleHint>& hints = particleHints_[ci];
+    hints.resize(ps.size());
     Aabb clothBox;
     float maxSpeed = 0.0f;
     for (size_t i = 0; i < ps.size(); ++i) {
@@ -432,52 +463,72 @@ void PhysicsWorld::detectParticleContacts(float dt) {
       maxSpeed = std::max(maxSpeed, glm::length(ps.velocity[i]));
     }
     clothBox = expand(clothBox, cloth.radius + settings_.contactMargin + maxSpeed * dt);
-    // Bodies and colliders near the cloth at all, with their own travel bound.
-    std::vector<uint32_t> nearBodies;
-    std::vector<float> bodyTravel(bodies_.size(), 0.0f);
+    // Bodies and colliders near the cloth at all, with their own travel bound and their world
+    // box computed once here rather than per particle.
+    struct Near {
+      uint32_t index;
+      float travel;
+      Aabb box;
+    };
+    std::vector<Near> nearBodies;
     for (uint32_t bi = 0; bi < bodies_.size(); ++bi) {
       const RigidBody& b = bodies_[bi];
+      float travel = 0.0f;
       if (b.type != RigidBodyType::Static)
-        bodyTravel[bi] =
+        travel =
             (glm::length(b.linearVelocity) + glm::length(b.angularVelocity) * b.boundingRadius) *
             dt;
-      if (expand(b.worldBounds(), bodyTravel[bi]).overlaps(clothBox)) nearBodies.push_back(bi);
+      Aabb box = b.worldBounds();
+      if (expand(box, travel).overlaps(clothBox)) nearBodies.push_back({bi, travel, box});
     }
     std::vector<uint32_t> nearColliders;
     for (uint32_t k = 0; k < colliders_.size(); ++k)
       if (expand(colliders_[k].shape->bounds(), colliders_[k].maxSurfaceSpeed * dt)
               .overlaps(clothBox))
         nearColliders.push_back(k);
+    const float groundStatic =
+        combineFriction(cloth.staticFriction, settings_.groundStaticFriction);
+    const float groundDynamic =
+        combineFriction(cloth.dynamicFriction, settings_.groundDynamicFriction);
 
     for (uint32_t i = 0; i < ps.size(); ++i) {
       glm::vec3 x = ps.position[i];
-      float reach = cloth.radius + settings_.contactMargin + glm::length(ps.velocity[i]) * dt;
+      const float speed = glm::length(ps.velocity[i]);
+      float reach = cloth.radius + settings_.contactMargin + speed * dt;
+      ParticleHint& hint = hints[i];
+      if (settings_.groundPlane &&
+          glm::dot(settings_.groundNormal, x) - settings_.groundHeight < reach)
+        planeContacts_.push_back({ci, i, settings_.groundNormal, settings_.groundHeight,
+                                  groundStatic, groundDynamic});
       ParticleContact c;
       c.cloth = ci;
       c.particle = i;
-      if (settings_.groundPlane &&
-          glm::dot(settings_.groundNormal, x) - settings_.groundHeight < reach) {
-        c.kind = ParticleContact::Kind::Ground;
-        c.normal = settings_.groundNormal;
-        c.staticFriction = combineFriction(cloth.staticFriction, settings_.groundStaticFriction);
-        c.dynamicFriction = combineFriction(cloth.dynamicFriction, settings_.groundDynamicFriction);
-        particleContacts_.push_back(c);
-      }
-      for (uint32_t bi : nearBodies) {
-        RigidBody& b = bodies_[bi];
-        float limit = reach + bodyTravel[bi];
-        if (!expand(b.worldBounds(), limit).contains(x)) continue;
+      for (const Near& nb : nearBodies) {
+        RigidBody& b = bodies_[nb.index];
+        float limit = reach + nb.travel;
+        if (!expand(nb.box, limit).contains(x)) continue;
         ClosestPoint cp;
-        if (!nearestWithin(*b.shape, b.worldToShape(x), limit, &cp, nullptr)) continue;
+        uint32_t prim = UINT32_MAX;
+        uint32_t guess = hint.body == nb.index ? hint.bodyPrimitive : UINT32_MAX;
+        if (!nearestWithin(*b.shape, b.worldToShape(x), limit, &cp, &prim, guess)) continue;
+        hint.body = nb.index;
+        hint.bodyPrimitive = prim;
+        float mus = combineFriction(cloth.staticFriction, b.staticFriction);
+        float mud = combineFriction(cloth.dynamicFriction, b.dynamicFriction);
+        if (b.type == RigidBodyType::Static) {
+          glm::vec3 n = b.orientation * cp.normal;
+          planeContacts_.push_back(
+              {ci, i, n, glm::dot(n, b.shapeToWorld(cp.point)), mus, mud});
+          continue;
+        }
         c.kind = ParticleContact::Kind::Body;
-        c.index = bi;
+        c.index = nb.index;
         c.anchor = cp.point - b.localCenter;
         c.normal = cp.normal;
-        c.staticFriction = combineFriction(cloth.staticFriction, b.staticFriction);
-        c.dynamicFriction = combineFriction(cloth.dynamicFriction, b.dynamicFriction);
+        c.staticFriction = mus;
+        c.dynamicFriction = mud;
         particleContacts_.push_back(c);
-        if (b.type == RigidBodyType::Dynamic && !b.awake &&
-            glm::length(ps.velocity[i]) > settings_.sleepLinearSpeed)
+        if (b.type == RigidBodyType::Dynamic && !b.awake && speed > settings_.sleepLinearSpeed)
           b.awake = true;
       }
       for (uint32_t k : nearColliders) {
@@ -485,7 +536,10 @@ void PhysicsWorld::detectParticleContacts(float dt) {
         float limit = reach + dc.maxSurfaceSpeed * dt;
         ClosestPoint cp;
         uint32_t prim = 0;
-        if (!nearestWithin(*dc.shape, x, limit, &cp, &prim)) continue;
+        uint32_t guess = hint.collider == k ? hint.colliderPrimitive : UINT32_MAX;
+        if (!nearestWithin(*dc.shape, x, limit, &cp, &prim, guess)) continue;
+        hint.collider = k;
+        hint.colliderPrimitive = prim;
         c.kind = ParticleContact::Kind::Deforming;
         c.index = k;
         c.anchor = cp.point;
@@ -497,7 +551,7 @@ void PhysicsWorld::detectParticleContacts(float dt) {
       }
     }
   }
-  stats_.particleContacts = uint32_t(particleContacts_.size());
+  stats_.particleContacts = uint32_t(particleContacts_.size() + planeContacts_.size());
 }
 
 // Müller et al. 2020, Algorithm 2, lines 4-12 (with the gyroscopic term of eq. 15).
@@ -580,7 +634,27 @@ void PhysicsWorld::solveBodyContacts(float h) {
 }
 
 void PhysicsWorld::solveParticleContacts(float h, float remaining) {
-  const glm::vec3 gn = settings_.groundNormal;
+  // Fixed planes first: the particle alone moves (w_P lambda = d), friction as below.
+  for (const PlaneContact& c : planeContacts_) {
+    Particles& ps = cloths_[c.cloth].particles;
+    if (ps.inverseMass[c.particle] == 0.0f) continue;
+    glm::vec3& x = ps.position[c.particle];
+    const glm::vec3 n = c.normal;
+    float d = cloths_[c.cloth].radius - (glm::dot(x, n) - c.offset);
+    if (!(d > 0.0f)) continue;
+    x += d * n;
+    glm::vec3 rel = x - ps.previous[c.particle];
+    glm::vec3 relT = rel - glm::dot(rel, n) * n;
+    float len2 = glm::dot(relT, relT);
+    if (len2 <= 1e-24f) continue;
+    float mus = c.staticFriction * d;
+    if (len2 < mus * mus) {
+      x -= relT;
+    } else {
+      float len = std::sqrt(len2);
+      x -= relT * std::min(c.dynamicFriction * d / len, 1.0f);
+    }
+  }
   for (const ParticleContact& c : particleContacts_) {
     Cloth& cloth = cloths_[c.cloth];
     Particles& ps = cloth.particles;
@@ -588,11 +662,7 @@ void PhysicsWorld::solveParticleContacts(float h, float remaining) {
     glm::vec3& x = ps.position[c.particle];
     RigidBody* body = c.kind == ParticleContact::Kind::Body ? &bodies_[c.index] : nullptr;
     glm::vec3 n, surface, surfaceMoved;
-    if (c.kind == ParticleContact::Kind::Ground) {
-      n = gn;
-      surface = x - (glm::dot(gn, x) - settings_.groundHeight) * gn;
-      surfaceMoved = glm::vec3(0.0f);
-    } else if (body) {
+    if (body) {
       n = body->orientation * c.normal;
       surface = body->toWorld(c.anchor);
       surfaceMoved = surface - (body->previousPosition + body->previousOrientation * c.anchor);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "spheremesh/particles.h"
 
@@ -45,6 +46,18 @@ struct ClothDef {
 ClothDef makeGridCloth(glm::vec3 origin, glm::vec3 axisU, glm::vec3 axisV, uint32_t countU,
                        uint32_t countV);
 
+/// Distance constraints of one kind laid out for the solver: greedily coloured in definition
+/// order so that no two constraints of a colour share a particle (a colour is solved four or eight
+/// at a time in SIMD lanes and the pass stays Gauss-Seidel), each colour padded to a multiple of
+/// 8 with no-op slots on the spare particle (index = particle count).
+struct ConstraintBatches {
+  std::vector<uint32_t> a;            ///< First particle of each slot.
+  std::vector<uint32_t> b;            ///< Second particle of each slot.
+  std::vector<float> restLength;      ///< Rest length of each slot, m.
+  std::vector<uint32_t> colourStart;  ///< Colour k is slots [colourStart[k], colourStart[k+1]).
+  uint32_t spare = 0;                 ///< Particle count when built (the padding's index).
+};
+
 /// A cloth owned by a PhysicsWorld.
 struct Cloth {
   Particles particles;                             ///< State.
@@ -60,13 +73,21 @@ struct Cloth {
   float damping = 0.0f;                            ///< 1/s.
   float staticFriction = 0.0f;                     ///< Coefficient.
   float dynamicFriction = 0.0f;                    ///< Coefficient.
+  /// Solver layout of stretch, shear and bend (rebuildBatches() after editing those).
+  std::array<ConstraintBatches, 3> batches;
+  /// Solver scratch: x, y, z and inverse mass per particle plus the spare (no allocation per
+  /// substep; the w lane lets one 16-byte load fetch everything a constraint needs).
+  std::vector<glm::vec4> scratch;
 
   /// Pins particle @p i (inverse mass 0, it stays where it is put) or frees it again.
   void setPinned(uint32_t i, bool pinned);
   /// Moves particle @p i to @p p (for pinned particles: a kinematic handle).
   void setPosition(uint32_t i, glm::vec3 p);
-  /// One XPBD pass over stretch, shear and bending constraints, in that order.
+  /// One XPBD pass over stretch, shear and bending constraints, in that order, each kind colour
+  /// by colour (see ConstraintBatches).
   void solveConstraints(float h);
+  /// Recolours stretch, shear and bend into batches (makeCloth() does this once).
+  void rebuildBatches();
 };
 
 /// Builds a cloth from @p def; throws spheremesh::Error for non-finite positions, out-of-range

@@ -181,6 +181,8 @@ class PhysicsWorld {
  private:
   struct RigidContact;
   struct ParticleContact;
+  struct PlaneContact;
+  struct ParticleHint;
   void updateColliders(float dt);
   void detectBodyContacts(float dt);
   void detectParticleContacts(float dt);
@@ -199,6 +201,8 @@ class PhysicsWorld {
   std::vector<DeformingCollider> colliders_;
   std::vector<RigidContact> bodyContacts_;
   std::vector<ParticleContact> particleContacts_;
+  std::vector<PlaneContact> planeContacts_;
+  std::vector<std::vector<ParticleHint>> particleHints_;
   std::map<std::tuple<const Shape*, float, int>,
            std::pair<std::shared_ptr<const Shape>, MassProperties>>
       massCache_;
