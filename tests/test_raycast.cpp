@@ -14,6 +14,10 @@
 #include <glm/geometric.hpp>
 
 #include "random_sphere_meshes.h"
+#if __has_include("fp_traps.h")
+#include "fp_traps.h"
+#define HAVE_FP_TRAPS 1
+#endif
 #include "spheremesh/raycast.h"
 #include "spheremesh/shape.h"
 
@@ -356,8 +360,11 @@ TEST(RaycastShape, ZeroLengthAndDegenerateRays) {
   EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, -1}, 0.0f}));         // zero length, outside
   EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, -1}, 2.4f}));         // short of the surface
   EXPECT_TRUE(raycast(shape, {{2, 0, 3}, {0, 0, -1}, 2.5f + 1e-5f}));  // just reaching it
-  EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, NAN}}));              // NaN direction
   EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, -1}, -1.0f}));        // negative length
+#if HAVE_FP_TRAPS
+  test_support::FpTrapsOff nanOnPurpose;  // a NaN direction raises FE_INVALID by definition
+#endif
+  EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, NAN}}));  // NaN direction
 }
 
 TEST(RaycastShape, ReversedRayMisses) {
@@ -372,6 +379,43 @@ TEST(RaycastShape, FarOriginStaysAccurate) {
   ASSERT_TRUE(h);
   EXPECT_NEAR(h->distance, 1e4f - 0.5f, 2e-3f);
   EXPECT_NEAR(h->point.z, 0.5f, 2e-3f);
+}
+
+// A shape of one element casts through its BVH and the supporting half-spaces in front of the
+// exact test; those must never cut off a hit, grazing ones included: the shape's answer is the
+// primitive's, bit for bit.
+TEST(RaycastShape, OneElementShapeMatchesItsPrimitiveOnGrazingRays) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), r(0.05f, 0.6f);
+  int grazes = 0;
+  for (int e = 0; e < 60; ++e) {
+    SphereMesh m;
+    for (int i = 0; i < 3; ++i) m.spheres.push_back({{u(rng), u(rng), u(rng)}, r(rng)});
+    if (e % 3 == 0) m.segments = {{0, 1}};
+    else m.triangles = {{0, 1, 2}};
+    if (e % 3 == 0) m.spheres.pop_back();
+    const Shape shape(m);
+    ASSERT_EQ(shape.primitives().size(), 1u);
+    const Primitive& prim = shape.primitives()[0];
+    for (int k = 0; k < 200; ++k) {
+      // Tangent to the boundary at a random point, nudged in or out by a hair.
+      const ClosestPoint c = closest(prim, 2.0f * glm::vec3(u(rng), u(rng), u(rng)));
+      glm::vec3 t = glm::cross(c.normal, glm::vec3(u(rng), u(rng), u(rng)));
+      if (glm::length(t) < 1e-3f) continue;
+      t = glm::normalize(t);
+      const glm::vec3 p = c.point + (float(k % 5) - 2.0f) * 1e-6f * c.normal;
+      const Ray ray{p - 3.0f * t, t, 6.0f};
+      auto want = raycast(prim, ray);
+      auto got = raycast(shape, ray);
+      ASSERT_EQ(bool(got), bool(want)) << e << " " << k;
+      if (want) {
+        EXPECT_EQ(got->distance, want->distance) << e << " " << k;
+        ++grazes;
+      }
+      EXPECT_EQ(raycastAny(shape, ray), bool(want)) << e << " " << k;
+    }
+  }
+  EXPECT_GT(grazes, 2000);
 }
 
 TEST(RaycastShape, BatchMatchesSingle) {

@@ -228,22 +228,37 @@ struct Span {
   uint8_t enterPiece, exitPiece;
 };
 
-// intersectLine() without the normalisation check: bounding-sphere rejection, then the
-// crossings from an origin moved next to the primitive.
-// With @p beyond, a primitive whose bounding sphere is entered after it is skipped (first hits).
-inline bool lineInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, Span& out,
-                         float beyond = kInf) {
+// Where the line meets a primitive's bounding sphere: the shift that moves the origin next to the
+// sphere's centre (the precision step above) and the sphere's interval [shift - half, shift +
+// half], a conservative bound of the primitive's. False when the line misses the sphere.
+struct SphereBound {
+  float shift, half;
+};
+
+inline bool boundingInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, SphereBound& out) {
   const Sphere& bs = prim.boundingSphere;
   const float shift = glm::dot(bs.center - o, d);
-  const glm::vec3 near = o + shift * d;
-  const glm::vec3 off = near - bs.center;
+  const glm::vec3 off = o + shift * d - bs.center;
   const float h = bs.radius * bs.radius - glm::dot(off, off);
   if (h < 0.0f) return false;
-  if (beyond < kInf && shift - std::sqrt(h) > beyond) return false;
-  Crossings x = primitiveCrossings(prim, near, d);
+  out = {shift, std::sqrt(h)};
+  return true;
+}
+
+// The exact interval once the bounding sphere is known to be met: the crossings from the origin
+// moved by @p shift.
+inline bool exactInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, float shift, Span& out) {
+  Crossings x = primitiveCrossings(prim, o + shift * d, d);
   if (!x.any()) return false;
   out = {x.lo + shift, x.hi + shift, x.loPiece, x.hiPiece};
   return true;
+}
+
+// intersectLine() without the normalisation check: bounding-sphere rejection, then the
+// crossings from an origin moved next to the primitive.
+inline bool lineInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, Span& out) {
+  SphereBound b;
+  return boundingInterval(prim, o, d, b) && exactInterval(prim, o, d, b.shift, out);
 }
 
 // A ray prepared for traversal: unit direction, its reciprocal (zero components replaced by a
@@ -355,6 +370,101 @@ std::optional<RayHit> exitFromInside(const Shape& shape, const PreparedRay& r) {
   return makeHit(shape.primitives()[prim], prim, r, cur, piece, true);
 }
 
+// Conservative bound of a primitive's interval along the ray: its bounding sphere's (which also
+// gives the precision shift), cut by its box entry @p tbox and its supporting half-spaces. False
+// when the ray cannot meet the primitive at t >= 0; else @p bound is at most its entry.
+inline bool entryBound(const Primitive& prim, const RayBound& rb, const PreparedRay& r, float tbox,
+                       float& shift, float& bound) {
+  SphereBound sb;
+  if (!boundingInterval(prim, r.o, r.d, sb) || sb.shift + sb.half < 0.0f) return false;
+  shift = sb.shift;
+  float lo = -sb.half, hi = sb.half;  // relative to shift
+  const glm::vec3 q = r.o + sb.shift * r.d - prim.boundingSphere.center;
+  for (uint32_t i = 0; i < rb.count; ++i) {
+    const glm::vec4& p = rb.planes[i];
+    const float a = p.x * q.x + p.y * q.y + p.z * q.z - p.w;
+    const float b = p.x * r.d.x + p.y * r.d.y + p.z * r.d.z;
+    // |b| tiny: parallel to the plane (the quotient could overflow); inside or out as a says.
+    if (std::abs(b) < 1e-20f) {
+      if (a > 0.0f) return false;
+      continue;
+    }
+    const float t = -a / b;
+    if (b > 0.0f)
+      hi = std::min(hi, t);
+    else
+      lo = std::max(lo, t);
+  }
+  // The half-spaces' offsets are grown, so rounding cannot make a grazing ray miss them; the box
+  // entry is compared with the same slack as the tangent-plane cull.
+  lo = std::max(lo + shift, tbox);
+  if (lo > hi + shift + 1e-5f * prim.boundingSphere.radius || hi + shift < 0.0f) return false;
+  bound = lo;
+  return true;
+}
+
+// A primitive waiting for its exact test in firstEntry(): a lower bound of its entry (the later of
+// its box's and its bounding sphere's) and the bounding sphere's shift.
+struct Candidate {
+  float bound;
+  float shift;
+  uint32_t item;
+};
+
+// Closest-hit state of firstEntry(): exact tests are deferred and run in order of the candidates'
+// entry bounds, so a primitive whose bound lies past the best entry found is never tested exactly
+// (on overlapping sphere-meshes most are).
+struct FirstEntry {
+  static constexpr int kPending = 32;
+  const std::vector<Primitive>& prims;
+  const PreparedRay& r;
+  float best;
+  uint32_t winner = kNoPrimitive;
+  uint8_t piece = 0;
+  bool inside = false;
+  int count = 0;
+  Candidate pending[kPending];  // left uninitialised: only [0, count) is read
+
+  FirstEntry(const std::vector<Primitive>& p, const PreparedRay& ray)
+      : prims(p), r(ray), best(ray.maxT) {}
+
+  // Exact tests of the pending candidates whose bound is at most @p limit, nearest bound first;
+  // the others stay pending (or are dropped once past best). Stops with inside set when some
+  // primitive holds the origin.
+  void flush(float limit) {
+    for (int i = 1; i < count; ++i) {  // insertion sort: a handful of candidates
+      const Candidate c = pending[i];
+      int j = i;
+      for (; j > 0 && (pending[j - 1].bound > c.bound ||
+                       (pending[j - 1].bound == c.bound && pending[j - 1].item > c.item));
+           --j)
+        pending[j] = pending[j - 1];
+      pending[j] = c;
+    }
+    int i = 0;
+    for (; i < count; ++i) {
+      const Candidate& c = pending[i];
+      if (c.bound > best || c.bound > limit) break;
+      Span iv;
+      if (!exactInterval(prims[c.item], r.o, r.d, c.shift, iv) || iv.exit < 0.0f) continue;
+      if (iv.enter < 0.0f) {
+        inside = true;
+        return;
+      }
+      // Ties go to the lower primitive index, so the answer does not depend on the visit order.
+      if (iv.enter < best || (iv.enter == best && c.item < winner)) {
+        best = iv.enter;
+        piece = iv.enterPiece;
+        winner = c.item;
+      }
+    }
+    int kept = 0;
+    for (; i < count; ++i)
+      if (pending[i].bound <= best) pending[kept++] = pending[i];
+    count = kept;
+  }
+};
+
 // Front-to-back traversal for the first entry; sets @p inside (and stops) when some primitive
 // holds the origin. With @p any, stops at the first entry found.
 uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& best, uint8_t& piece,
@@ -362,10 +472,37 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
   const Bvh& bvh = shape.bvh();
   const auto& nodes = bvh.nodes();
   const auto& prims = shape.primitives();
+  FirstEntry fe(prims, r);
   best = r.maxT;
   inside = false;
-  uint32_t winner = kNoPrimitive;
-  if (nodes.empty()) return winner;
+  if (nodes.empty()) return kNoPrimitive;
+  uint32_t found = kNoPrimitive;  // with any: the primitive found
+  // One candidate whose box the ray enters at tbox; true to stop (inside, or any hit found).
+  auto consider = [&](uint32_t item, float tbox) {
+    float shift, bound;
+    if (!entryBound(prims[item], shape.rayBounds()[item], r, tbox, shift, bound) ||
+        bound > fe.best)
+      return false;
+    if (any) {
+      Span iv;
+      if (!exactInterval(prims[item], r.o, r.d, shift, iv) || iv.exit < 0.0f || iv.enter > fe.best)
+        return false;
+      if (iv.enter < 0.0f) {
+        fe.inside = true;
+        return true;
+      }
+      fe.best = iv.enter;
+      fe.piece = iv.enterPiece;
+      found = item;
+      return true;
+    }
+    if (fe.count == FirstEntry::kPending) {
+      fe.flush(kInf);
+      if (fe.inside) return true;
+    }
+    fe.pending[fe.count++] = {bound, shift, item};
+    return false;
+  };
   struct Entry {
     uint32_t node;
     float t;
@@ -373,32 +510,27 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
   Entry stack[Bvh::kMaxDepth];
   int top = 0;
   uint32_t node = 0;
-  float tnode = slab(nodes[0].box, r, best);
+  float tnode = slab(nodes[0].box, r, fe.best);
   for (;;) {
-    if (tnode <= best) {
+    // Candidates met before this node's box may settle the answer without opening it.
+    if (fe.count > 0 && tnode <= fe.best) {
+      fe.flush(tnode);
+      if (fe.inside) break;
+    }
+    if (tnode <= fe.best) {
       const Bvh::Node& n = nodes[node];
       if (n.leaf()) {
-        for (uint32_t k = n.offset, end = n.offset + n.count; k < end; ++k) {
-          if (!(slab(bvh.itemBoxes()[k], r, best) <= best)) continue;
-          Span iv;
-          const uint32_t item = bvh.items()[k];
-          if (!lineInterval(prims[item], r.o, r.d, iv, best) || iv.exit < 0.0f) continue;
-          if (iv.enter < 0.0f) {
-            inside = true;
-            return kNoPrimitive;
-          }
-          if (iv.enter <= best) {
-            best = iv.enter;
-            piece = iv.enterPiece;
-            winner = item;
-            if (any) return winner;
-          }
+        bool stop = false;
+        for (uint32_t k = n.offset, end = n.offset + n.count; k < end && !stop; ++k) {
+          const float tbox = slab(bvh.itemBoxes()[k], r, fe.best);
+          if (tbox <= fe.best) stop = consider(bvh.items()[k], tbox);
         }
+        if (stop) break;
       } else {
         uint32_t a = node + 1, b = n.offset;
-        float ta = slab(nodes[a].box, r, best), tb = slab(nodes[b].box, r, best);
+        float ta = slab(nodes[a].box, r, fe.best), tb = slab(nodes[b].box, r, fe.best);
         if (tb < ta) std::swap(a, b), std::swap(ta, tb);
-        if (tb <= best) stack[top++] = {b, tb};
+        if (tb <= fe.best) stack[top++] = {b, tb};
         node = a;
         tnode = ta;
         continue;
@@ -409,7 +541,12 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
     node = stack[top].node;
     tnode = stack[top].t;
   }
-  return winner;
+  if (!fe.inside && fe.count > 0) fe.flush(kInf);
+  inside = fe.inside;
+  if (inside) return kNoPrimitive;
+  best = fe.best;
+  piece = fe.piece;
+  return any ? found : fe.winner;
 }
 
 std::optional<RayHit> castPrepared(const Shape& shape, const PreparedRay& r) {

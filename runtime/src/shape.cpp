@@ -46,6 +46,40 @@ constexpr int kProjectionSteps = 32;
 // Steps of the inside march (each moves by the union's depth, which never crosses the boundary).
 constexpr int kMarchSteps = 256;
 
+// Supporting half-spaces of @p prim for ray casts (see RayBound). A direction n supports the hull
+// of the corner spheres at max_i n . c_i + r_i, so each plane touches the primitive; the offsets
+// grow by @p slack (a few ulps of the shape's coordinates) plus a little of the primitive's size.
+RayBound makeRayBound(const Primitive& prim, float slack) {
+  RayBound b;
+  const glm::vec3 c = prim.boundingSphere.center;
+  const float pad = 1e-5f * prim.boundingSphere.radius + slack;
+  auto add = [&](glm::vec3 n) {
+    float w = -INFINITY;
+    for (int i = 0; i < prim.cornerCount; ++i)
+      w = std::max(w, glm::dot(n, prim.corners[i].center - c) + prim.corners[i].radius);
+    b.planes[b.count++] = glm::vec4(n, w + pad);
+  };
+  if (prim.kind == PrimitiveKind::RoundCone && prim.cones[0].length > 0.0f) {
+    const glm::vec3 u = prim.cones[0].axis, v = prim.cones[0].perp, w = glm::cross(u, v);
+    for (glm::vec3 n : {u, -u, v, -v, w, -w}) add(n);
+  } else if (prim.kind == PrimitiveKind::Wedge && prim.hasTangentPlanes) {
+    add(prim.nPlus);
+    add(prim.nMinus);
+    // Edge planes: perpendicular to the centre triangle, through its edges, facing away from the
+    // opposite corner.
+    for (int i = 0; i < 3; ++i) {
+      const glm::vec3 a = prim.corners[i].center, e = prim.corners[(i + 1) % 3].center - a;
+      glm::vec3 n = glm::cross(e, prim.planeNormal);
+      const float len = glm::length(n);
+      if (!(len > 0.0f)) continue;
+      n /= len;
+      if (glm::dot(n, prim.corners[(i + 2) % 3].center - a) > 0.0f) n = -n;
+      add(n);
+    }
+  }
+  return b;
+}
+
 }  // namespace
 
 // The hot query paths ask GCC and Clang to inline everything they call (flatten): the primitive
@@ -105,6 +139,8 @@ Shape::Shape(const SphereMesh& input, const ShapeSettings& settings) {
   const glm::vec3 pad(4e-7f * scale);
   for (Aabb& b : boxes) b = {b.min - pad, b.max + pad};
   bvh_ = Bvh::build(boxes, {.maxLeafSize = 4});
+  rayBounds_.reserve(primitives_.size());
+  for (const Primitive& p : primitives_) rayBounds_.push_back(makeRayBound(p, pad.x));
   tolerance_ = 4e-6f * scale;
   if (settings.candidateGrid) buildGrid();
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "spheremesh/bvh.h"
 #include "spheremesh/primitive.h"
@@ -29,6 +30,17 @@ struct PrimitiveSource {
   PrimitiveKind element =
       PrimitiveKind::Sphere;  ///< Sphere, segment (RoundCone) or triangle (Wedge).
   uint32_t index = 0;         ///< Index into mesh().spheres, mesh().segments or mesh().triangles.
+};
+
+/// Supporting half-spaces n . (p - c) <= w of one primitive, c its bounding sphere's centre: a
+/// wedge's two tangent planes and three edge planes, a round cone's oriented box. Ray casts clip
+/// against them before the exact closed form: a conservative entry bound much tighter than the
+/// primitive's box or bounding sphere, so fewer exact tests on overlapping primitives.
+struct RayBound {
+  /// xyz: unit outward normal; w: offset from the bounding sphere's centre, grown by a few ulps
+  /// so that rounding never cuts off a grazing hit.
+  glm::vec4 planes[6];
+  uint32_t count = 0;  ///< Planes in use (0 for a sphere: its bounding sphere is exact).
 };
 
 /// Options for compiling a Shape.
@@ -75,6 +87,8 @@ class Shape {
   const SphereMesh& mesh() const { return mesh_; }
   /// The BVH over the primitives' boxes, padded by a few ulps (item i = primitive i).
   const Bvh& bvh() const { return bvh_; }
+  /// Per primitive, the half-spaces that ray casts clip against first (parallel to primitives()).
+  const std::vector<RayBound>& rayBounds() const { return rayBounds_; }
   /// True when the candidate grid was built (asked for, and the shape is small enough).
   bool hasCandidateGrid() const { return !cellStart_.empty(); }
   /// Bounds of the solid.
@@ -104,6 +118,7 @@ class Shape {
   std::vector<Primitive> primitives_;
   std::vector<PrimitiveSource> sources_;
   Bvh bvh_;
+  std::vector<RayBound> rayBounds_;
   Aabb bounds_;
   float tolerance_ = 0.0f;
 
