@@ -7,8 +7,9 @@ find_package(Bullet CONFIG)
 if(BULLET_FOUND)
   set(bullet_include ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
   set(bullet_libs "")
-  # The collision peers need these three (the config also lists libraries Debian leaves out).
-  foreach(lib BulletDynamics BulletCollision LinearMath)
+  # The collision peers need the last three, the soft-body cloth peer BulletSoftBody too (the
+  # config also lists libraries Debian leaves out).
+  foreach(lib BulletSoftBody BulletDynamics BulletCollision LinearMath)
     find_library(bullet_${lib} ${lib} HINTS ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS} REQUIRED)
     list(APPEND bullet_libs ${bullet_${lib}})
   endforeach()

@@ -2,9 +2,12 @@
 // sphere-mesh, and a pile of 1000 five-primitive sphere-mesh bodies, per 1/60 s step on one
 // core; Bullet's rigid bodies on the same pile (compounds of two-sphere btMultiSphereShapes) side
 // by side. Each benchmark warms up first (the cloth lands on the dome, the pile starts to
-// collide) so the timed steps are in contact. Bullet's soft-body cloth is not here: the
-// benchmarks' CMakeLists links BulletDynamics, BulletCollision and LinearMath only.
+// collide) so the timed steps are in contact. Bullet's btSoftBody cloth (same grid, stretch,
+// diagonal shear and distance-2 bending links, same mass) falls on the same dome as a compound of
+// 60 btMultiSphereShapes, the same solid primitive for primitive, at 10 position iterations per
+// 1/60 s step: issue 6 reports that its default of 1 explodes.
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -15,7 +18,12 @@
 #include "../demos/scenes.h"
 
 #ifdef SPHEREMESH_HAVE_BULLET
+#include <BulletSoftBody/btSoftBodyHelpers.h>
+#include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
+#include <BulletSoftBody/btSoftRigidDynamicsWorld.h>
 #include <btBulletDynamicsCommon.h>
+
+#include <initializer_list>
 #endif
 
 namespace sm = spheremesh;
@@ -48,6 +56,13 @@ void BM_ClothOnSphereMesh(benchmark::State& state) {
   sm::demo::buildScene(world, sm::demo::Scene::Cloth, s);
   for (int i = 0; i < 45; ++i) world.step();  // 0.75 s: on the dome
   for (auto _ : state) world.step();
+  float lowest = INFINITY, highest = -INFINITY;
+  for (glm::vec3 p : world.cloth({0}).particles.position) {
+    lowest = std::min(lowest, p.y);
+    highest = std::max(highest, p.y);
+  }
+  state.counters["lowest_y"] = lowest;
+  state.counters["highest_y"] = highest;
   state.counters["particles"] = double(s.clothResolution * s.clothResolution);
   state.counters["contacts"] = world.stats().particleContacts;
   state.SetLabel("10 substeps, 60-primitive dome");
@@ -128,6 +143,86 @@ void BM_BulletRigidPile(benchmark::State& state) {
   world.removeRigidBody(&groundBody);
 }
 BENCHMARK(BM_BulletRigidPile)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(30);
+
+void BM_BulletClothOnCompound(benchmark::State& state) {
+  const int n = int(state.range(0));
+  const int iterations = int(state.range(1));
+  const float voxel = float(state.range(2)) * 1e-3f;  // sparse distance field voxel, mm
+  btSoftBodyRigidBodyCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btSoftRigidDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  world.setGravity(btVector3(0, -9.81f, 0));
+  btSoftBodyWorldInfo& info = world.getWorldInfo();
+  info.m_gravity = btVector3(0, -9.81f, 0);
+  info.m_sparsesdf.Initialize();
+  // Its collision samples the rigid shapes into a sparse distance field; the default 0.25 m
+  // voxels are coarser than the 0.13-0.16 m thick dome and let the cloth fall through it
+  // (lowest_y and highest_y show where the cloth ends up).
+  info.m_sparsesdf.setDefaultVoxelsz(voxel);
+  info.m_sparsesdf.Reset();
+  btStaticPlaneShape ground(btVector3(0, 1, 0), 0);
+  btRigidBody groundBody(0, nullptr, &ground);
+  world.addRigidBody(&groundBody);
+  // The dome, primitive for primitive: btMultiSphereShape is the convex hull of its spheres,
+  // so three spheres make exactly our wedge and two our round cone.
+  sm::SphereMesh m = sm::demo::domeMesh();
+  std::vector<std::unique_ptr<btMultiSphereShape>> parts;
+  btCompoundShape dome;
+  auto add = [&](std::initializer_list<uint32_t> corners) {
+    btVector3 pos[3];
+    btScalar radii[3];
+    int k = 0;
+    for (uint32_t c : corners) {
+      pos[k] = btVector3(m.spheres[c].center.x, m.spheres[c].center.y, m.spheres[c].center.z);
+      radii[k++] = m.spheres[c].radius;
+    }
+    parts.push_back(std::make_unique<btMultiSphereShape>(pos, radii, k));
+    btTransform t;
+    t.setIdentity();
+    dome.addChildShape(t, parts.back().get());
+  };
+  for (const sm::Triangle& t : m.triangles) add({t.a, t.b, t.c});
+  for (const sm::Segment& s : m.segments) add({s.a, s.b});
+  btRigidBody domeBody(0, nullptr, &dome);
+  world.addRigidBody(&domeBody);
+  // The demo cloth: makeGridCloth({-1, 1.4, -1}, {2, 0, 0}, {0, 0.05, 2}, n, n), 0.2 kg/m^2.
+  btSoftBody* cloth = btSoftBodyHelpers::CreatePatch(
+      info, btVector3(-1, 1.4f, -1), btVector3(1, 1.4f, -1), btVector3(-1, 1.45f, 1),
+      btVector3(1, 1.45f, 1), n, n, 0, true);
+  cloth->getCollisionShape()->setMargin(0.01f);  // thickness 0.02
+  cloth->generateBendingConstraints(2, cloth->appendMaterial());
+  cloth->m_cfg.piterations = iterations;
+  cloth->m_cfg.kDF = 0.5f;
+  cloth->setTotalMass(0.2f * 2.0f * 2.0f);
+  world.addSoftBody(cloth);
+  for (int i = 0; i < 45; ++i) world.stepSimulation(1.0f / 60.0f, 1, 1.0f / 60.0f);
+  for (auto _ : state) world.stepSimulation(1.0f / 60.0f, 1, 1.0f / 60.0f);
+  // Sanity of the result: a cloth resting on the dome stays between the ground and 1.5 m.
+  float lowest = INFINITY, highest = -INFINITY;
+  for (int i = 0; i < cloth->m_nodes.size(); ++i) {
+    float y = cloth->m_nodes[i].m_x.y();
+    if (!std::isfinite(y)) y = NAN;
+    lowest = std::min(lowest, y);
+    highest = std::max(highest, y);
+  }
+  state.counters["lowest_y"] = lowest;
+  state.counters["highest_y"] = highest;
+  state.counters["links"] = cloth->m_links.size();
+  world.removeSoftBody(cloth);
+  delete cloth;
+  world.removeRigidBody(&domeBody);
+  world.removeRigidBody(&groundBody);
+}
+BENCHMARK(BM_BulletClothOnCompound)
+    ->ArgNames({"n", "piterations", "voxel_mm"})
+    ->Args({64, 10, 25})
+    ->Args({64, 10, 250})
+    ->Args({64, 1, 25})
+    ->Args({32, 10, 25})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(60);
 #endif
 
 }  // namespace
