@@ -153,7 +153,11 @@ inline void triangleCrossing(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 o,
 }
 
 // The crossings of one primitive with the line o + t d (o already moved near the primitive).
-inline Crossings primitiveCrossings(const Primitive& prim, glm::vec3 o, glm::vec3 d) {
+// With @p entryFrom finite, the caller needs only an entry at t >= entryFrom (a first hit from
+// outside): when a wedge's entering tangent triangle gives one, the exit is left unsolved (set
+// to the entry). The entry is the same either way.
+inline Crossings primitiveCrossings(const Primitive& prim, glm::vec3 o, glm::vec3 d,
+                                    float entryFrom = kInf) {
   Crossings x;
   float t0, t1;
   switch (prim.kind) {
@@ -182,15 +186,39 @@ inline Crossings primitiveCrossings(const Primitive& prim, glm::vec3 o, glm::vec
         return x;
     }
     if (lo > hi + 1e-5f * prim.boundingSphere.radius) return x;
-    uint8_t piece = kPlus;
-    for (const glm::vec3* n : {&prim.nPlus, &prim.nMinus}) {
-      triangleCrossing(prim.corners[0].center + prim.corners[0].radius * *n,
-                       prim.corners[1].center + prim.corners[1].radius * *n,
-                       prim.corners[2].center + prim.corners[2].radius * *n, o, d, piece++, x);
+    // A line crosses a convex body's boundary twice: where it crosses a tangent triangle against
+    // the triangle's outward normal (n+ or n-), that is the entry; along it, the exit. Entering
+    // triangles first, so that a first hit from outside can stop at one.
+    const bool plusEnters = glm::dot(prim.nPlus, d) < 0.0f;
+    const bool minusEnters = glm::dot(prim.nMinus, d) < 0.0f;
+    Crossings enter, leave;
+    for (int k = 0; k < 2; ++k) {
+      // k = 0: the minus triangle when only it enters; else the plus one (then the other).
+      const bool plus = (k == 0) != (minusEnters && !plusEnters);
+      const glm::vec3& n = plus ? prim.nPlus : prim.nMinus;
+      const bool enters = plus ? plusEnters : minusEnters;
+      triangleCrossing(prim.corners[0].center + prim.corners[0].radius * n,
+                       prim.corners[1].center + prim.corners[1].radius * n,
+                       prim.corners[2].center + prim.corners[2].radius * n, o, d,
+                       plus ? kPlus : kMinus, enters ? enter : leave);
+      if (k == 0 && enters && enter.any() && enter.lo >= entryFrom) {
+        enter.hi = enter.lo, enter.hiPiece = enter.loPiece;
+        return enter;
+      }
     }
-    // Both tangent triangles crossed: those are the entry and the exit (a convex body's boundary
-    // meets a line twice), so the edge cones need no test.
-    if (x.any() && x.lo < x.hi) return x;
+    // An entry and an exit on the tangent triangles: the edge cones need no test.
+    if (enter.any() && leave.any() && enter.lo < leave.hi) {
+      x.add(enter.lo, enter.loPiece), x.add(leave.hi, leave.hiPiece);
+      return x;
+    }
+    if (enter.any() || leave.any()) {
+      for (uint8_t i = 0; i < 3; ++i) coneCrossings(prim.cones[i], i, o, d, x);
+      // A triangle crossed decides its end (the cones' crossings near the seam may differ from
+      // it by rounding).
+      if (enter.any()) x.lo = enter.lo, x.loPiece = enter.loPiece, x.hi = std::max(x.hi, x.lo);
+      if (leave.any()) x.hi = leave.hi, x.hiPiece = leave.hiPiece, x.lo = std::min(x.lo, x.hi);
+      return x;
+    }
   }
   for (uint8_t i = 0; i < 3; ++i) coneCrossings(prim.cones[i], i, o, d, x);
   return x;
@@ -247,8 +275,9 @@ inline bool boundingInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, Sp
 
 // The exact interval once the bounding sphere is known to be met: the crossings from the origin
 // moved by @p shift.
-inline bool exactInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, float shift, Span& out) {
-  Crossings x = primitiveCrossings(prim, o + shift * d, d);
+inline bool exactInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, float shift, Span& out,
+                          bool entryOnly = false) {
+  Crossings x = primitiveCrossings(prim, o + shift * d, d, entryOnly ? -shift : kInf);
   if (!x.any()) return false;
   out = {x.lo + shift, x.hi + shift, x.loPiece, x.hiPiece};
   return true;
@@ -446,7 +475,7 @@ struct FirstEntry {
       const Candidate& c = pending[i];
       if (c.bound > best || c.bound > limit) break;
       Span iv;
-      if (!exactInterval(prims[c.item], r.o, r.d, c.shift, iv) || iv.exit < 0.0f) continue;
+      if (!exactInterval(prims[c.item], r.o, r.d, c.shift, iv, true) || iv.exit < 0.0f) continue;
       if (iv.enter < 0.0f) {
         inside = true;
         return;
@@ -485,7 +514,8 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
       return false;
     if (any) {
       Span iv;
-      if (!exactInterval(prims[item], r.o, r.d, shift, iv) || iv.exit < 0.0f || iv.enter > fe.best)
+      if (!exactInterval(prims[item], r.o, r.d, shift, iv, true) || iv.exit < 0.0f ||
+          iv.enter > fe.best)
         return false;
       if (iv.enter < 0.0f) {
         fe.inside = true;
