@@ -87,4 +87,37 @@ GLuint makeQuadBuffer() {
   return buffer;
 }
 
+InstancedQuad makeInstancedQuad(GLsizei stride,
+                                std::initializer_list<InstanceAttribute> attributes) {
+  InstancedQuad q;
+  glGenVertexArrays(1, &q.vao);
+  glBindVertexArray(q.vao);
+  q.quad = makeQuadBuffer();
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glGenBuffers(1, &q.instances);
+  glBindBuffer(GL_ARRAY_BUFFER, q.instances);
+  for (const InstanceAttribute& a : attributes) {
+    glEnableVertexAttribArray(a.location);
+    glVertexAttribPointer(a.location, a.components, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<const void*>(a.offset));
+    glVertexAttribDivisor(a.location, 1);
+  }
+  glBindVertexArray(0);
+  return q;
+}
+
+void deleteInstancedQuad(InstancedQuad& q) {
+  glDeleteBuffers(1, &q.instances);
+  glDeleteBuffers(1, &q.quad);
+  glDeleteVertexArrays(1, &q.vao);
+  q = {};
+}
+
+void drawInstancedQuad(const InstancedQuad& q, size_t count) {
+  glBindVertexArray(q.vao);
+  glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(count));
+  glBindVertexArray(0);
+}
+
 }  // namespace spheremesh::viewer

@@ -9,27 +9,17 @@ namespace spheremesh::viewer {
 
 PointRenderer::PointRenderer() {
   program_ = buildProgram("splat.vert.glsl", "splat.frag.glsl");
-  glGenVertexArrays(1, &vao_);
-  glBindVertexArray(vao_);
-  quad_ = makeQuadBuffer();
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
-  glGenBuffers(1, &points_);
-  glBindBuffer(GL_ARRAY_BUFFER, points_);
-  const GLsizei stride = 6 * sizeof(float);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
-  glVertexAttribDivisor(1, 1);
-  glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, (void*)(3 * sizeof(float)));
-  glVertexAttribDivisor(2, 1);
-  glBindVertexArray(0);
+  // Records of position then normal, 6 floats.
+  const InstancedQuad q =
+      makeInstancedQuad(6 * sizeof(float), {{1, 3, 0}, {2, 3, 3 * sizeof(float)}});
+  vao_ = q.vao;
+  quad_ = q.quad;
+  points_ = q.instances;
 }
 
 PointRenderer::~PointRenderer() {
-  glDeleteBuffers(1, &points_);
-  glDeleteBuffers(1, &quad_);
-  glDeleteVertexArrays(1, &vao_);
+  InstancedQuad q{vao_, quad_, points_};
+  deleteInstancedQuad(q);
   glDeleteProgram(program_);
 }
 
@@ -62,9 +52,7 @@ void PointRenderer::draw(const Frame& frame, const PointStyle& style) const {
   glEnable(GL_DEPTH_TEST);
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
-  glBindVertexArray(vao_);
-  glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(count_));
-  glBindVertexArray(0);
+  drawInstancedQuad({vao_, quad_, points_}, count_);
 }
 
 }  // namespace spheremesh::viewer

@@ -12,31 +12,18 @@ namespace spheremesh::viewer {
 
 SphereRenderer::SphereRenderer() {
   program_ = buildProgram("sphere_impostor.vert.glsl", "sphere_impostor.frag.glsl");
-  glGenVertexArrays(1, &vao_);
-  glBindVertexArray(vao_);
-  quad_ = makeQuadBuffer();
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
-  glGenBuffers(1, &instances_);
-  glBindBuffer(GL_ARRAY_BUFFER, instances_);
-  const GLsizei stride = sizeof(SphereInstance);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(SphereInstance, center));
-  glVertexAttribDivisor(1, 1);
-  glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(SphereInstance, color));
-  glVertexAttribDivisor(2, 1);
-  glEnableVertexAttribArray(3);
-  glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, stride,
-                        (void*)offsetof(SphereInstance, blendable));
-  glVertexAttribDivisor(3, 1);
-  glBindVertexArray(0);
+  const InstancedQuad q = makeInstancedQuad(
+      sizeof(SphereInstance), {{1, 4, offsetof(SphereInstance, center)},  // centre + radius
+                               {2, 4, offsetof(SphereInstance, color)},
+                               {3, 1, offsetof(SphereInstance, blendable)}});
+  vao_ = q.vao;
+  quad_ = q.quad;
+  instances_ = q.instances;
 }
 
 SphereRenderer::~SphereRenderer() {
-  glDeleteBuffers(1, &instances_);
-  glDeleteBuffers(1, &quad_);
-  glDeleteVertexArrays(1, &vao_);
+  InstancedQuad q{vao_, quad_, instances_};
+  deleteInstancedQuad(q);
   glDeleteProgram(program_);
 }
 
@@ -74,9 +61,7 @@ void SphereRenderer::draw(const Frame& frame, const SphereStyle& style) const {
   glEnable(GL_DEPTH_TEST);
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
-  glBindVertexArray(vao_);
-  glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(count_));
-  glBindVertexArray(0);
+  drawInstancedQuad({vao_, quad_, instances_}, count_);
 }
 
 }  // namespace spheremesh::viewer
