@@ -3,7 +3,6 @@
 // offscreen to a PNG (--headless --screenshot). Run directly or as `spheremesh view ...`.
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -12,9 +11,7 @@
 #include <string>
 #include <vector>
 
-#include <glm/ext/quaternion_trigonometric.hpp>
 #include <glm/geometric.hpp>
-#include <glm/gtc/quaternion.hpp>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -23,12 +20,15 @@
 #include "spheremesh/error.h"
 #include "spheremesh/viewer/camera_controller.h"
 #include "spheremesh/viewer/files.h"
+#include "spheremesh/viewer/headless_frame.h"
 #include "spheremesh/viewer/imgui_layer.h"
+#include "spheremesh/viewer/mesh_distance.h"
 #include "spheremesh/viewer/mesh_renderer.h"
 #include "spheremesh/viewer/picking.h"
 #include "spheremesh/viewer/point_renderer.h"
 #include "spheremesh/viewer/sampling.h"
 #include "spheremesh/viewer/sphere_mesh_view.h"
+#include "spheremesh/viewer/view_options.h"
 #include "spheremesh/viewer/window.h"
 
 namespace sm = spheremesh;
@@ -48,43 +48,47 @@ const char* kUsage =
     "  --structure B     blend from boundary (0, default) to structure (1)\n"
     "  --points FILE     PLY point cloud (with normals) drawn as splats\n"
     "  --opacity A       target mesh opacity in [0, 1] (default 0.35)\n"
-    "  --color-distance  colour the mesh by its (sampled) distance to the sphere-mesh\n"
-    "  --yaw/--pitch     initial view direction, degrees (default 30, -20)\n"
-    "  --zoom F          camera distance factor after fitting (< 1 zooms in)\n"
+    "  --color-distance  colour the mesh by its exact distance to the sphere-mesh\n"
     "  --thin R          structure radius, model units (default 0.4% of the diagonal)\n"
     "  --splat R         splat radius, model units (default from the point density)\n"
     "  --no-model        start with the sphere-mesh hidden (e.g. to see --points alone)\n"
-    "  --headless        render one frame offscreen (needs --screenshot) and exit\n"
-    "  --pick X,Y        with --headless: print the sphere under pixel (X, Y)\n"
+    "  --pick X,Y        with --headless: print the sphere under pixel (X, Y)\n";
+// After the shared options' lines (view_options.h).
+const char* kUsageWindow =
     "window: left drag orbit, right/middle or shift+left drag pan, wheel zoom, F fit,\n"
     "        O ortho/perspective, click to pick a sphere, Esc quit\n";
 
 struct Options {
-  std::string model, mesh, points, screenshot;
-  bool ortho = false, headless = false, colorDistance = false, hideModel = false;
-  float blend = 0.0f, opacity = 0.35f, yaw = 30.0f, pitch = -20.0f, zoom = 1.0f;
+  std::string model, mesh, points;
+  bool ortho = false, colorDistance = false, hideModel = false;
+  float blend = 0.0f, opacity = 0.35f;
   float thin = 0.0f, splat = 0.0f;
-  int width = 1280, height = 800, supersample = 1;
+  vw::ViewOptions view;  // --yaw --pitch --zoom --width --height --supersample --headless --screenshot
   std::optional<glm::vec2> pick;
 };
 
+void printUsage(FILE* to) {
+  std::fputs(kUsage, to);
+  std::fputs(vw::kViewOptionsUsage, to);
+  std::fputs(kUsageWindow, to);
+}
+
 [[noreturn]] void usageError(const std::string& message) {
-  std::fprintf(stderr, "spheremesh-view: %s\n%s", message.c_str(), kUsage);
+  std::fprintf(stderr, "spheremesh-view: %s\n", message.c_str());
+  printUsage(stderr);
   std::exit(2);
 }
 
 template <typename T>
-T number(const std::string& flag, const char* text, T lo, T hi) {
-  T v{};
-  std::string s(text);
-  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || ptr != s.data() + s.size() || !(v >= lo && v <= hi))
-    usageError(flag + " expects a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-               "], got '" + s + "'");
-  return v;
+T number(const std::string& flag, const std::string& text, T lo, T hi) {
+  try {
+    return vw::parseNumber(flag, text, lo, hi);
+  } catch (const vw::OptionError& e) {
+    usageError(e.what());
+  }
 }
 
-Options parse(int argc, char** argv) {
+Options parse(int argc, char** argv) try {
   Options o;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -93,18 +97,16 @@ Options parse(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "-h" || a == "--help") {
-      std::fputs(kUsage, stdout);
+      printUsage(stdout);
       std::exit(0);
+    } else if (vw::parseViewOption(o.view, argc, argv, i)) {
+      continue;
     } else if (a == "--mesh") {
       o.mesh = value();
     } else if (a == "--points") {
       o.points = value();
-    } else if (a == "--screenshot") {
-      o.screenshot = value();
     } else if (a == "--ortho") {
       o.ortho = true;
-    } else if (a == "--headless") {
-      o.headless = true;
     } else if (a == "--no-model") {
       o.hideModel = true;
     } else if (a == "--color-distance") {
@@ -113,28 +115,16 @@ Options parse(int argc, char** argv) {
       o.blend = number(a, value(), 0.0f, 1.0f);
     } else if (a == "--opacity") {
       o.opacity = number(a, value(), 0.0f, 1.0f);
-    } else if (a == "--yaw") {
-      o.yaw = number(a, value(), -3600.0f, 3600.0f);
-    } else if (a == "--pitch") {
-      o.pitch = number(a, value(), -90.0f, 90.0f);
-    } else if (a == "--zoom") {
-      o.zoom = number(a, value(), 1e-3f, 1e3f);
     } else if (a == "--thin") {
       o.thin = number(a, value(), 0.0f, 1e30f);
     } else if (a == "--splat") {
       o.splat = number(a, value(), 0.0f, 1e30f);
-    } else if (a == "--width") {
-      o.width = number(a, value(), 16, 8192);
-    } else if (a == "--height") {
-      o.height = number(a, value(), 16, 8192);
-    } else if (a == "--supersample") {
-      o.supersample = number(a, value(), 1, 4);
     } else if (a == "--pick") {
       std::string v = value();
       size_t comma = v.find(',');
       if (comma == std::string::npos) usageError("--pick expects X,Y");
-      o.pick = glm::vec2(number(a, v.substr(0, comma).c_str(), 0.0f, 1e5f),
-                         number(a, v.substr(comma + 1).c_str(), 0.0f, 1e5f));
+      o.pick = glm::vec2(number(a, v.substr(0, comma), 0.0f, 1e5f),
+                         number(a, v.substr(comma + 1), 0.0f, 1e5f));
     } else if (!a.empty() && a[0] == '-') {
       usageError("unknown option '" + a + "'");
     } else if (o.model.empty()) {
@@ -144,29 +134,13 @@ Options parse(int argc, char** argv) {
     }
   }
   if (o.model.empty()) usageError("no MODEL given");
-  if (o.headless && o.screenshot.empty()) usageError("--headless needs --screenshot OUT.png");
-  if (!o.screenshot.empty() && !o.headless) usageError("--screenshot needs --headless");
-  if (o.pick && !o.headless) usageError("--pick needs --headless");
+  vw::checkViewOptions(o.view);
+  if (o.view.headless && o.view.screenshot.empty())
+    usageError("--headless needs --screenshot OUT.png");
+  if (o.pick && !o.view.headless) usageError("--pick needs --headless");
   return o;
-}
-
-// Distance from each vertex to the union of the sphere-mesh's spheres sampled at @p tolerance:
-// within the tolerance of the distance to the true solid, enough to colour by. (The exact
-// per-vertex distances belong to the assessment; MeshRenderer takes any scalars.)
-std::vector<float> sampledDistance(const sm::TriangleMesh& mesh, const sm::SphereMesh& sphereMesh,
-                                   float tolerance) {
-  vw::SamplingSettings s;
-  s.tolerance = tolerance;
-  s.maxInstances = 100'000;
-  std::vector<vw::SphereInstance> samples = vw::sampleSphereMesh(sphereMesh, s);
-  std::vector<float> d(mesh.positions.size());
-  for (size_t i = 0; i < mesh.positions.size(); ++i) {
-    float best = 1e30f;
-    for (const vw::SphereInstance& c : samples)
-      best = std::min(best, glm::length(mesh.positions[i] - c.center) - c.radius);
-    d[i] = std::abs(best);
-  }
-  return d;
+} catch (const vw::OptionError& e) {
+  usageError(e.what());
 }
 
 struct Scene {
@@ -189,9 +163,7 @@ Scene load(const Options& o) {
   if (!o.mesh.empty()) {
     s.mesh = vw::readTriangleMeshFile(o.mesh);
     for (const glm::vec3& p : s.mesh->positions) s.bounds = unite(s.bounds, p);
-    if (o.colorDistance)
-      s.meshScalars =
-          sampledDistance(*s.mesh, s.model, 0.002f * glm::length(s.bounds.max - s.bounds.min));
+    if (o.colorDistance) s.meshScalars = vw::vertexDistances(*s.mesh, s.model);
   }
   if (!o.points.empty()) {
     s.points = vw::readPointCloudPly(o.points);
@@ -239,43 +211,30 @@ void setup(Viewer& v, const Scene& scene, const Options& o, const vw::Viewport& 
     v.pointStyle.radius =
         o.splat > 0 ? o.splat : vw::defaultSplatRadius(diagonal, scene.points->positions.size());
   }
-  v.camera.orientation = glm::angleAxis(glm::radians(o.yaw), glm::vec3(0, 1, 0)) *
-                         glm::angleAxis(glm::radians(o.pitch), glm::vec3(1, 0, 0));
   v.camera.orthographic = o.ortho;
-  v.camera.fit(scene.bounds, viewport.aspect());
-  v.camera.distance *= o.zoom;
+  o.view.frame(v.camera, scene.bounds, viewport.aspect());
 }
 
 int runHeadless(const Options& o, const Scene& scene) {
-  vw::WindowSettings ws;
-  ws.width = 64;
-  ws.height = 64;
-  ws.visible = false;
-  ws.samples = 0;
-  ws.title = "spheremesh-view (headless)";
-  vw::GlWindow window(ws);
-  int ss = o.supersample;
-  vw::OffscreenTarget target(o.width * ss, o.height * ss);
+  vw::HeadlessFrame frame(o.view, "spheremesh-view (headless)");
   Viewer v;
-  setup(v, scene, o, target.size());
-  // The sampling tolerance is in pixels: supersampled pixels are finer than the output's.
-  v.spheres.style.pixelTolerance = 0.5f * ss;
-  target.bind();
-  v.draw(target.size());
-  std::vector<uint8_t> rgba = vw::downsample(target.readColor(), o.width * ss, o.height * ss, ss);
+  setup(v, scene, o, frame.size());
+  v.spheres.style.pixelTolerance = frame.pixelTolerance();
+  frame.bind();
+  v.draw(frame.size());
   if (o.pick) {
-    vw::Ray ray = v.camera.rayThroughPixel(*o.pick, {o.width, o.height});
+    vw::Ray ray = v.camera.rayThroughPixel(*o.pick, {o.view.width, o.view.height});
     std::optional<vw::PickHit> hit = vw::pickSphere(scene.model.spheres, ray);
     if (hit)
       std::printf("picked sphere %u at distance %g\n", hit->index, double(hit->distance));
     else
       std::printf("picked nothing\n");
   }
-  vw::writePng(o.screenshot, o.width, o.height, rgba);
+  frame.writeScreenshot();
   std::printf("%s: %dx%d, %zu spheres drawn (%zu of S, %zu segments, %zu triangles) on %s\n",
-              o.screenshot.c_str(), o.width, o.height, v.spheres.instanceCount(),
+              o.view.screenshot.c_str(), o.view.width, o.view.height, v.spheres.instanceCount(),
               scene.model.spheres.size(), scene.model.segments.size(), scene.model.triangles.size(),
-              window.renderer().c_str());
+              frame.window().renderer().c_str());
   return 0;
 }
 
@@ -318,8 +277,8 @@ void panel(Viewer& v, const Scene& scene, const std::optional<vw::PickHit>& pick
 
 int runWindow(const Options& o, const Scene& scene) {
   vw::WindowSettings ws;
-  ws.width = o.width;
-  ws.height = o.height;
+  ws.width = o.view.width;
+  ws.height = o.view.height;
   ws.title = "spheremesh-view: " + o.model;
   vw::GlWindow window(ws);
   vw::CameraController controller;
@@ -370,7 +329,7 @@ int main(int argc, char** argv) {
   Options o = parse(argc, argv);
   try {
     Scene scene = load(o);
-    return o.headless ? runHeadless(o, scene) : runWindow(o, scene);
+    return o.view.headless ? runHeadless(o, scene) : runWindow(o, scene);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "spheremesh-view: %s\n", e.what());
     return 1;
