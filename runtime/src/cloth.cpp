@@ -289,6 +289,71 @@ void Cloth::rebuildBatches() {
   scratch.assign(n + 1, glm::vec4(0.0f));
 }
 
+void Cloth::beginStep() {
+  const size_t n = particles.size();
+  if (batches[0].spare != n || scratch.size() != n + 1) rebuildBatches();
+  scratchPrevious.resize(n);
+  scratchVelocity.resize(n);
+  const float* w = particles.inverseMass.data();
+  for (size_t i = 0; i < n; ++i) {
+    scratch[i] = glm::vec4(particles.position[i], w[i]);
+    scratchPrevious[i] = glm::vec4(particles.previous[i], w[i]);
+    scratchVelocity[i] = glm::vec4(particles.velocity[i], 0.0f);
+  }
+}
+
+void Cloth::integrateSubstep(glm::vec3 gravity, float h) {
+  // integrateParticles() without the branch: a pinned particle (w = 0) gets v = 0 and stays.
+  const float damp = 1.0f / (1.0f + h * damping);
+  const glm::vec4 hg(h * gravity, 0.0f);
+  glm::vec4* x = scratch.data();
+  glm::vec4* prev = scratchPrevious.data();
+  glm::vec4* vel = scratchVelocity.data();
+  for (size_t i = 0, n = particles.size(); i < n; ++i) {
+    glm::vec4 p = x[i];
+    prev[i] = p;
+    float free = p.w > 0.0f ? 1.0f : 0.0f;
+    glm::vec4 v = ((vel[i] + hg) * damp) * free;
+    vel[i] = v;
+    x[i] = p + h * v;
+  }
+}
+
+void Cloth::solveSubstep(float h) {
+  glm::vec4* x = scratch.data();
+  const float invH2 = 1.0f / (h * h);
+  solveBatches(x, batches[0], stretchCompliance * invH2);
+  solveBatches(x, batches[1], shearCompliance * invH2);
+  solveBatches(x, batches[2], bendCompliance * invH2);
+}
+
+void Cloth::velocitySubstep(float h, float maxSpeed) {
+  // A pinned particle never moves within a step (w = 0 everywhere), so its v comes out 0.
+  const float invH = 1.0f / h;
+  const float max2 = maxSpeed * maxSpeed;
+  glm::vec4* x = scratch.data();
+  const glm::vec4* prev = scratchPrevious.data();
+  glm::vec4* vel = scratchVelocity.data();
+  for (size_t i = 0, n = particles.size(); i < n; ++i) {
+    glm::vec4 v = (x[i] - prev[i]) * invH;
+    float s2 = v.x * v.x + v.y * v.y + v.z * v.z;
+    if (!(s2 <= max2)) {
+      // Over the cap (or NaN): clamp the velocity and the step that produced it alike.
+      v = std::isfinite(s2) ? v * (maxSpeed / std::sqrt(s2)) : glm::vec4(0.0f);
+      x[i] = glm::vec4(glm::vec3(prev[i]) + h * glm::vec3(v), x[i].w);
+    }
+    vel[i] = v;
+  }
+}
+
+void Cloth::endStep() {
+  for (size_t i = 0, n = particles.size(); i < n; ++i) {
+    particles.position[i] = glm::vec3(scratch[i]);
+    particles.previous[i] = glm::vec3(scratchPrevious[i]);
+    particles.velocity[i] = glm::vec3(scratchVelocity[i]);
+  }
+}
+
 void Cloth::solveConstraints(float h) {
   const size_t n = particles.size();
   if (batches[0].spare != n || scratch.size() != n + 1) rebuildBatches();
@@ -296,10 +361,7 @@ void Cloth::solveConstraints(float h) {
   const glm::vec3* p = particles.position.data();
   const float* w = particles.inverseMass.data();
   for (size_t i = 0; i < n; ++i) x[i] = glm::vec4(p[i], w[i]);
-  const float invH2 = 1.0f / (h * h);
-  solveBatches(x, batches[0], stretchCompliance * invH2);
-  solveBatches(x, batches[1], shearCompliance * invH2);
-  solveBatches(x, batches[2], bendCompliance * invH2);
+  solveSubstep(h);
   glm::vec3* out = particles.position.data();
   for (size_t i = 0; i < n; ++i) out[i] = glm::vec3(x[i]);
 }

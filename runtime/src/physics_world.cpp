@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <span>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -87,6 +88,40 @@ bool nearestWithin(const Shape& shape, glm::vec3 p, float limit, ClosestPoint* o
   shape.bvh().nearest(
       p, [&](uint32_t i, float) { return signedDistance(prims[i], p); }, limit, &found);
   if (found != UINT32_MAX) winner = found;
+  if (winner == UINT32_MAX) return false;
+  *out = closest(prims[winner], p);
+  if (primitive) *primitive = winner;
+  return true;
+}
+
+// nearestWithin() over a candidate list (every primitive whose box comes within the limit of
+// @p p, gathered once for a chunk of neighbouring particles) instead of a traversal per point;
+// bounding spheres skip candidates that cannot beat the best so far.
+bool nearestAmong(const Shape& shape, std::span<const uint32_t> candidates, glm::vec3 p,
+                  float limit, ClosestPoint* out, uint32_t* primitive, uint32_t hint) {
+  const std::vector<Primitive>& prims = shape.primitives();
+  float best = limit;
+  uint32_t winner = UINT32_MAX;
+  if (hint < prims.size()) {
+    float d = signedDistance(prims[hint], p);
+    if (d < best) {
+      best = d;
+      winner = hint;
+    }
+  }
+  for (uint32_t i : candidates) {
+    if (i == hint) continue;
+    // signedDistance >= |p - c| - r: skip when that is already >= best.
+    const Sphere& bs = prims[i].boundingSphere;
+    float reach = best + bs.radius;
+    glm::vec3 q = p - bs.center;
+    if (reach <= 0.0f || glm::dot(q, q) >= reach * reach) continue;
+    float d = signedDistance(prims[i], p);
+    if (d < best) {
+      best = d;
+      winner = i;
+    }
+  }
   if (winner == UINT32_MAX) return false;
   *out = closest(prims[winner], p);
   if (primitive) *primitive = winner;
@@ -312,16 +347,19 @@ void PhysicsWorld::step() {
   updateColliders(dt);
   detectBodyContacts(dt);
   detectParticleContacts(dt);
+  // Cloths run on their solver state (Cloth::beginStep) through the substeps.
+  for (Cloth& c : cloths_) c.beginStep();
   for (int s = 0; s < settings_.substeps; ++s) {
     integrateBodies(h);
-    for (Cloth& c : cloths_) integrateParticles(c.particles, settings_.gravity, c.damping, h);
-    for (Cloth& c : cloths_) c.solveConstraints(h);
+    for (Cloth& c : cloths_) c.integrateSubstep(settings_.gravity, h);
+    for (Cloth& c : cloths_) c.solveSubstep(h);
     solveBodyContacts(h);
     solveParticleContacts(h, dt - float(s + 1) * h);
     updateBodyVelocities(h);
-    for (Cloth& c : cloths_) updateParticleVelocities(c.particles, h, settings_.maxLinearSpeed);
+    for (Cloth& c : cloths_) c.velocitySubstep(h, settings_.maxLinearSpeed);
     solveBodyVelocities(h);
   }
+  for (Cloth& c : cloths_) c.endStep();
   ++steps_;
   updateSleep(dt);
 }
@@ -491,63 +529,114 @@ void PhysicsWorld::detectParticleContacts(float dt) {
     const float groundDynamic =
         combineFriction(cloth.dynamicFriction, settings_.groundDynamicFriction);
 
-    for (uint32_t i = 0; i < ps.size(); ++i) {
-      glm::vec3 x = ps.position[i];
-      const float speed = glm::length(ps.velocity[i]);
-      float reach = cloth.radius + settings_.contactMargin + speed * dt;
-      ParticleHint& hint = hints[i];
-      if (settings_.groundPlane &&
-          glm::dot(settings_.groundNormal, x) - settings_.groundHeight < reach)
-        planeContacts_.push_back({ci, i, settings_.groundNormal, settings_.groundHeight,
-                                  groundStatic, groundDynamic});
-      ParticleContact c;
-      c.cloth = ci;
-      c.particle = i;
-      for (const Near& nb : nearBodies) {
-        RigidBody& b = bodies_[nb.index];
-        float limit = reach + nb.travel;
-        if (!expand(nb.box, limit).contains(x)) continue;
-        ClosestPoint cp;
-        uint32_t prim = UINT32_MAX;
-        uint32_t guess = hint.body == nb.index ? hint.bodyPrimitive : UINT32_MAX;
-        if (!nearestWithin(*b.shape, b.worldToShape(x), limit, &cp, &prim, guess)) continue;
-        hint.body = nb.index;
-        hint.bodyPrimitive = prim;
-        float mus = combineFriction(cloth.staticFriction, b.staticFriction);
-        float mud = combineFriction(cloth.dynamicFriction, b.dynamicFriction);
-        if (b.type == RigidBodyType::Static) {
-          glm::vec3 n = b.orientation * cp.normal;
-          planeContacts_.push_back(
-              {ci, i, n, glm::dot(n, b.shapeToWorld(cp.point)), mus, mud});
-          continue;
+    // Particles in chunks of consecutive indices (neighbours on a grid or a well-ordered mesh):
+    // each chunk gathers, per near body or collider, the primitives whose boxes come within
+    // reach of it with one tree query, and its particles search only those.
+    constexpr uint32_t kChunk = 8;
+    bodyCandidates_.resize(std::max(bodyCandidates_.size(), nearBodies.size()));
+    colliderCandidates_.resize(std::max(colliderCandidates_.size(), nearColliders.size()));
+    const uint32_t count = uint32_t(ps.size());
+    auto reachOf = [&](uint32_t i) {
+      return cloth.radius + settings_.contactMargin + glm::length(ps.velocity[i]) * dt;
+    };
+    for (uint32_t first = 0; first < count; first += kChunk) {
+      const uint32_t last = std::min(first + kChunk, count);
+      for (size_t k = 0; k < nearBodies.size(); ++k) {
+        const Near& nb = nearBodies[k];
+        const RigidBody& b = bodies_[nb.index];
+        std::vector<uint32_t>& candidates = bodyCandidates_[k];
+        candidates.clear();
+        Aabb chunk;
+        float reach = 0.0f;
+        for (uint32_t i = first; i < last; ++i) {
+          float limit = reachOf(i) + nb.travel;
+          if (!expand(nb.box, limit).contains(ps.position[i])) continue;
+          chunk.grow(b.worldToShape(ps.position[i]));
+          reach = std::max(reach, limit);
         }
-        c.kind = ParticleContact::Kind::Body;
-        c.index = nb.index;
-        c.anchor = cp.point - b.localCenter;
-        c.normal = cp.normal;
-        c.staticFriction = mus;
-        c.dynamicFriction = mud;
-        particleContacts_.push_back(c);
-        if (b.type == RigidBodyType::Dynamic && !b.awake && speed > settings_.sleepLinearSpeed)
-          b.awake = true;
+        if (chunk.min.x > chunk.max.x) continue;  // no particle near this body
+        b.shape->bvh().queryBox(expand(chunk, reach),
+                                [&](uint32_t item) { candidates.push_back(item); });
       }
-      for (uint32_t k : nearColliders) {
-        const DeformingCollider& dc = colliders_[k];
-        float limit = reach + dc.maxSurfaceSpeed * dt;
-        ClosestPoint cp;
-        uint32_t prim = 0;
-        uint32_t guess = hint.collider == k ? hint.colliderPrimitive : UINT32_MAX;
-        if (!nearestWithin(*dc.shape, x, limit, &cp, &prim, guess)) continue;
-        hint.collider = k;
-        hint.colliderPrimitive = prim;
-        c.kind = ParticleContact::Kind::Deforming;
-        c.index = k;
-        c.anchor = cp.point;
-        c.normal = cp.normal;
-        c.surfaceVelocity = dc.surfaceVelocity(prim, cp.point, cp.normal);
-        c.staticFriction = combineFriction(cloth.staticFriction, dc.staticFriction);
-        c.dynamicFriction = combineFriction(cloth.dynamicFriction, dc.dynamicFriction);
-        particleContacts_.push_back(c);
+      for (size_t k = 0; k < nearColliders.size(); ++k) {
+        const DeformingCollider& dc = colliders_[nearColliders[k]];
+        std::vector<uint32_t>& candidates = colliderCandidates_[k];
+        candidates.clear();
+        Aabb chunk;
+        float reach = 0.0f;
+        for (uint32_t i = first; i < last; ++i) {
+          chunk.grow(ps.position[i]);
+          reach = std::max(reach, reachOf(i) + dc.maxSurfaceSpeed * dt);
+        }
+        dc.shape->bvh().queryBox(expand(chunk, reach),
+                                 [&](uint32_t item) { candidates.push_back(item); });
+      }
+
+      for (uint32_t i = first; i < last; ++i) {
+        glm::vec3 x = ps.position[i];
+        const float speed = glm::length(ps.velocity[i]);
+        float reach = reachOf(i);
+        ParticleHint& hint = hints[i];
+        if (settings_.groundPlane &&
+            glm::dot(settings_.groundNormal, x) - settings_.groundHeight < reach)
+          planeContacts_.push_back({ci, i, settings_.groundNormal, settings_.groundHeight,
+                                    groundStatic, groundDynamic});
+        ParticleContact c;
+        c.cloth = ci;
+        c.particle = i;
+        for (size_t k = 0; k < nearBodies.size(); ++k) {
+          const Near& nb = nearBodies[k];
+          if (bodyCandidates_[k].empty()) continue;
+          RigidBody& b = bodies_[nb.index];
+          float limit = reach + nb.travel;
+          if (!expand(nb.box, limit).contains(x)) continue;
+          ClosestPoint cp;
+          uint32_t prim = UINT32_MAX;
+          uint32_t guess = hint.body == nb.index ? hint.bodyPrimitive : UINT32_MAX;
+          if (!nearestAmong(*b.shape, bodyCandidates_[k], b.worldToShape(x), limit, &cp, &prim,
+                            guess))
+            continue;
+          hint.body = nb.index;
+          hint.bodyPrimitive = prim;
+          float mus = combineFriction(cloth.staticFriction, b.staticFriction);
+          float mud = combineFriction(cloth.dynamicFriction, b.dynamicFriction);
+          if (b.type == RigidBodyType::Static) {
+            glm::vec3 n = b.orientation * cp.normal;
+            planeContacts_.push_back(
+                {ci, i, n, glm::dot(n, b.shapeToWorld(cp.point)), mus, mud});
+            continue;
+          }
+          c.kind = ParticleContact::Kind::Body;
+          c.index = nb.index;
+          c.anchor = cp.point - b.localCenter;
+          c.normal = cp.normal;
+          c.staticFriction = mus;
+          c.dynamicFriction = mud;
+          particleContacts_.push_back(c);
+          if (b.type == RigidBodyType::Dynamic && !b.awake && speed > settings_.sleepLinearSpeed)
+            b.awake = true;
+        }
+        for (size_t k = 0; k < nearColliders.size(); ++k) {
+          if (colliderCandidates_[k].empty()) continue;
+          uint32_t ki = nearColliders[k];
+          const DeformingCollider& dc = colliders_[ki];
+          float limit = reach + dc.maxSurfaceSpeed * dt;
+          ClosestPoint cp;
+          uint32_t prim = 0;
+          uint32_t guess = hint.collider == ki ? hint.colliderPrimitive : UINT32_MAX;
+          if (!nearestAmong(*dc.shape, colliderCandidates_[k], x, limit, &cp, &prim, guess))
+            continue;
+          hint.collider = ki;
+          hint.colliderPrimitive = prim;
+          c.kind = ParticleContact::Kind::Deforming;
+          c.index = ki;
+          c.anchor = cp.point;
+          c.normal = cp.normal;
+          c.surfaceVelocity = dc.surfaceVelocity(prim, cp.point, cp.normal);
+          c.staticFriction = combineFriction(cloth.staticFriction, dc.staticFriction);
+          c.dynamicFriction = combineFriction(cloth.dynamicFriction, dc.dynamicFriction);
+          particleContacts_.push_back(c);
+        }
       }
     }
   }
@@ -636,30 +725,39 @@ void PhysicsWorld::solveBodyContacts(float h) {
 void PhysicsWorld::solveParticleContacts(float h, float remaining) {
   // Fixed planes first: the particle alone moves (w_P lambda = d), friction as below.
   for (const PlaneContact& c : planeContacts_) {
-    Particles& ps = cloths_[c.cloth].particles;
-    if (ps.inverseMass[c.particle] == 0.0f) continue;
-    glm::vec3& x = ps.position[c.particle];
+    Cloth& cloth = cloths_[c.cloth];
+    glm::vec4& x4 = cloth.scratch[c.particle];
+    if (x4.w == 0.0f) continue;
+    glm::vec3 x(x4);
     const glm::vec3 n = c.normal;
-    float d = cloths_[c.cloth].radius - (glm::dot(x, n) - c.offset);
+    float d = cloth.radius - (glm::dot(x, n) - c.offset);
     if (!(d > 0.0f)) continue;
     x += d * n;
-    glm::vec3 rel = x - ps.previous[c.particle];
+    glm::vec3 rel = x - glm::vec3(cloth.scratchPrevious[c.particle]);
     glm::vec3 relT = rel - glm::dot(rel, n) * n;
     float len2 = glm::dot(relT, relT);
-    if (len2 <= 1e-24f) continue;
-    float mus = c.staticFriction * d;
-    if (len2 < mus * mus) {
-      x -= relT;
-    } else {
-      float len = std::sqrt(len2);
-      x -= relT * std::min(c.dynamicFriction * d / len, 1.0f);
+    if (len2 > 1e-24f) {
+      float mus = c.staticFriction * d;
+      if (len2 < mus * mus) {
+        x -= relT;
+      } else {
+        float len = std::sqrt(len2);
+        x -= relT * std::min(c.dynamicFriction * d / len, 1.0f);
+      }
     }
+    x4 = glm::vec4(x, x4.w);
   }
   for (const ParticleContact& c : particleContacts_) {
     Cloth& cloth = cloths_[c.cloth];
-    Particles& ps = cloth.particles;
-    const float wP = ps.inverseMass[c.particle];
-    glm::vec3& x = ps.position[c.particle];
+    glm::vec4& x4 = cloth.scratch[c.particle];
+    const float wP = x4.w;
+    glm::vec3 x(x4);
+    // Written back on every path out of this iteration.
+    struct WriteBack {
+      glm::vec4& to;
+      glm::vec3& from;
+      ~WriteBack() { to = glm::vec4(from, to.w); }
+    } writeBack{x4, x};
     RigidBody* body = c.kind == ParticleContact::Kind::Body ? &bodies_[c.index] : nullptr;
     glm::vec3 n, surface, surfaceMoved;
     if (body) {
@@ -683,7 +781,7 @@ void PhysicsWorld::solveParticleContacts(float h, float remaining) {
     if (body) applyPositionImpulse(*body, iB, r, -lambda * n);
     // Friction relative to the surface's own motion over the substep (Macklin et al. 2014,
     // eq. 24-25): static below mu_s d, else kinetic, capped at the whole tangential slip.
-    glm::vec3 rel = (x - ps.previous[c.particle]) - surfaceMoved;
+    glm::vec3 rel = (x - glm::vec3(cloth.scratchPrevious[c.particle])) - surfaceMoved;
     glm::vec3 relT = rel - glm::dot(rel, n) * n;
     float len = glm::length(relT);
     if (len <= 1e-12f) continue;

@@ -75,9 +75,14 @@ struct Cloth {
   float dynamicFriction = 0.0f;                    ///< Coefficient.
   /// Solver layout of stretch, shear and bend (rebuildBatches() after editing those).
   std::array<ConstraintBatches, 3> batches;
-  /// Solver scratch: x, y, z and inverse mass per particle plus the spare (no allocation per
-  /// substep; the w lane lets one 16-byte load fetch everything a constraint needs).
+  /// Solver state during a step: x, y, z and inverse mass per particle plus the spare (the w
+  /// lane lets one 16-byte load fetch everything a constraint needs). Between beginStep() and
+  /// endStep() it, not particles.position, is the current position.
   std::vector<glm::vec4> scratch;
+  /// Positions at the start of the substep during a step (w: inverse mass, as in scratch).
+  std::vector<glm::vec4> scratchPrevious;
+  /// Velocities during a step (w: 0).
+  std::vector<glm::vec4> scratchVelocity;
 
   /// Pins particle @p i (inverse mass 0, it stays where it is put) or frees it again.
   void setPinned(uint32_t i, bool pinned);
@@ -88,6 +93,17 @@ struct Cloth {
   void solveConstraints(float h);
   /// Recolours stretch, shear and bend into batches (makeCloth() does this once).
   void rebuildBatches();
+  /// Loads particles into the solver state for a step of substeps (a PhysicsWorld calls the
+  /// substep functions below between this and endStep(), allocation-free after the first).
+  void beginStep();
+  /// integrateParticles() on the solver state.
+  void integrateSubstep(glm::vec3 gravity, float h);
+  /// solveConstraints() on the solver state.
+  void solveSubstep(float h);
+  /// updateParticleVelocities() on the solver state.
+  void velocitySubstep(float h, float maxSpeed);
+  /// Stores the solver state back into particles (position, previous, velocity).
+  void endStep();
 };
 
 /// Builds a cloth from @p def; throws spheremesh::Error for non-finite positions, out-of-range

@@ -203,6 +203,7 @@ class PhysicsWorld {
   std::vector<ParticleContact> particleContacts_;
   std::vector<PlaneContact> planeContacts_;
   std::vector<std::vector<ParticleHint>> particleHints_;
+  std::vector<std::vector<uint32_t>> bodyCandidates_, colliderCandidates_;
   std::map<std::tuple<const Shape*, float, int>,
            std::pair<std::shared_ptr<const Shape>, MassProperties>>
       massCache_;
