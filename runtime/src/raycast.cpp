@@ -263,13 +263,16 @@ struct SphereBound {
   float shift, half;
 };
 
-inline bool boundingInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, SphereBound& out) {
+// @p offset, when given, receives the moved origin relative to the centre.
+inline bool boundingInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, SphereBound& out,
+                             glm::vec3* offset = nullptr) {
   const Sphere& bs = prim.boundingSphere;
   const float shift = glm::dot(bs.center - o, d);
   const glm::vec3 off = o + shift * d - bs.center;
   const float h = bs.radius * bs.radius - glm::dot(off, off);
   if (h < 0.0f) return false;
   out = {shift, std::sqrt(h)};
+  if (offset) *offset = off;
   return true;
 }
 
@@ -401,14 +404,18 @@ std::optional<RayHit> exitFromInside(const Shape& shape, const PreparedRay& r) {
 
 // Conservative bound of a primitive's interval along the ray: its bounding sphere's (which also
 // gives the precision shift), cut by its box entry @p tbox and its supporting half-spaces. False
-// when the ray cannot meet the primitive at t >= 0; else @p bound is at most its entry.
+// when the ray cannot meet the primitive at t >= 0, or only after @p limit; else @p bound is at
+// most its entry.
 inline bool entryBound(const Primitive& prim, const RayBound& rb, const PreparedRay& r, float tbox,
-                       float& shift, float& bound) {
+                       float limit, float& shift, float& bound) {
   SphereBound sb;
-  if (!boundingInterval(prim, r.o, r.d, sb) || sb.shift + sb.half < 0.0f) return false;
+  glm::vec3 q;  // the origin moved next to the bounding sphere's centre, relative to it
+  if (!boundingInterval(prim, r.o, r.d, sb, &q) || sb.shift + sb.half < 0.0f ||
+      std::max(tbox, sb.shift - sb.half) > limit)
+    return false;
   shift = sb.shift;
   float lo = -sb.half, hi = sb.half;  // relative to shift
-  const glm::vec3 q = r.o + sb.shift * r.d - prim.boundingSphere.center;
+  const float localLimit = limit - shift;
   for (uint32_t i = 0; i < rb.count; ++i) {
     const glm::vec4& p = rb.planes[i];
     const float a = p.x * q.x + p.y * q.y + p.z * q.z - p.w;
@@ -419,10 +426,12 @@ inline bool entryBound(const Primitive& prim, const RayBound& rb, const Prepared
       continue;
     }
     const float t = -a / b;
-    if (b > 0.0f)
+    if (b > 0.0f) {
       hi = std::min(hi, t);
-    else
+    } else {
       lo = std::max(lo, t);
+      if (lo > localLimit) return false;
+    }
   }
   // The half-spaces' offsets are grown, so rounding cannot make a grazing ray miss them; the box
   // entry is compared with the same slack as the tangent-plane cull.
@@ -451,29 +460,42 @@ struct FirstEntry {
   uint32_t winner = kNoPrimitive;
   uint8_t piece = 0;
   bool inside = false;
-  int count = 0;
-  Candidate pending[kPending];  // left uninitialised: only [0, count) is read
+  int head = 0, count = 0;       // pending[head, count) is waiting, sorted by (bound, item)
+  Candidate pending[kPending];  // left uninitialised: only [head, count) is read
 
   FirstEntry(const std::vector<Primitive>& p, const PreparedRay& ray)
       : prims(p), r(ray), best(ray.maxT) {}
 
-  // Exact tests of the pending candidates whose bound is at most @p limit, nearest bound first;
-  // the others stay pending (or are dropped once past best). Stops with inside set when some
-  // primitive holds the origin.
-  void flush(float limit) {
-    for (int i = 1; i < count; ++i) {  // insertion sort: a handful of candidates
-      const Candidate c = pending[i];
-      int j = i;
-      for (; j > 0 && (pending[j - 1].bound > c.bound ||
-                       (pending[j - 1].bound == c.bound && pending[j - 1].item > c.item));
-           --j)
-        pending[j] = pending[j - 1];
-      pending[j] = c;
+  // True while some candidate waits.
+  bool waiting() const { return head < count; }
+
+  // Adds a candidate in order (false when there is no room: flush first).
+  bool push(const Candidate& c) {
+    if (count == kPending) {
+      if (head == 0) return false;
+      std::copy(pending + head, pending + count, pending);
+      count -= head, head = 0;
     }
-    int i = 0;
-    for (; i < count; ++i) {
-      const Candidate& c = pending[i];
-      if (c.bound > best || c.bound > limit) break;
+    int j = count++;
+    for (; j > head && (pending[j - 1].bound > c.bound ||
+                        (pending[j - 1].bound == c.bound && pending[j - 1].item > c.item));
+         --j)
+      pending[j] = pending[j - 1];
+    pending[j] = c;
+    return true;
+  }
+
+  // Exact tests of the waiting candidates whose bound is at most @p limit, nearest bound first;
+  // the others keep waiting (all are dropped once the next is past best). Stops with inside set
+  // when some primitive holds the origin.
+  void flush(float limit) {
+    for (; head < count; ++head) {
+      const Candidate& c = pending[head];
+      if (c.bound > best) {
+        head = count = 0;
+        return;
+      }
+      if (c.bound > limit) return;
       Span iv;
       if (!exactInterval(prims[c.item], r.o, r.d, c.shift, iv, true) || iv.exit < 0.0f) continue;
       if (iv.enter < 0.0f) {
@@ -487,10 +509,7 @@ struct FirstEntry {
         winner = c.item;
       }
     }
-    int kept = 0;
-    for (; i < count; ++i)
-      if (pending[i].bound <= best) pending[kept++] = pending[i];
-    count = kept;
+    head = count = 0;
   }
 };
 
@@ -509,8 +528,7 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
   // One candidate whose box the ray enters at tbox; true to stop (inside, or any hit found).
   auto consider = [&](uint32_t item, float tbox) {
     float shift, bound;
-    if (!entryBound(prims[item], shape.rayBounds()[item], r, tbox, shift, bound) ||
-        bound > fe.best)
+    if (!entryBound(prims[item], shape.rayBounds()[item], r, tbox, fe.best, shift, bound))
       return false;
     if (any) {
       Span iv;
@@ -526,11 +544,11 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
       found = item;
       return true;
     }
-    if (fe.count == FirstEntry::kPending) {
+    if (!fe.push({bound, shift, item})) {
       fe.flush(kInf);
       if (fe.inside) return true;
+      fe.push({bound, shift, item});
     }
-    fe.pending[fe.count++] = {bound, shift, item};
     return false;
   };
   struct Entry {
@@ -543,7 +561,7 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
   float tnode = slab(nodes[0].box, r, fe.best);
   for (;;) {
     // Candidates met before this node's box may settle the answer without opening it.
-    if (fe.count > 0 && tnode <= fe.best) {
+    if (fe.waiting() && tnode <= fe.best) {
       fe.flush(tnode);
       if (fe.inside) break;
     }
@@ -571,7 +589,7 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
     node = stack[top].node;
     tnode = stack[top].t;
   }
-  if (!fe.inside && fe.count > 0) fe.flush(kInf);
+  if (!fe.inside && fe.waiting()) fe.flush(kInf);
   inside = fe.inside;
   if (inside) return kNoPrimitive;
   best = fe.best;
