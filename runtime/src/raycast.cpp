@@ -31,6 +31,10 @@
 #include <cassert>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <glm/geometric.hpp>
 
 namespace spheremesh {
@@ -301,6 +305,9 @@ struct PreparedRay {
   float maxT;
   int nearX, nearY, nearZ;
   bool valid;
+#if defined(__SSE2__)
+  __m128 o4, inv4;  // (o, 0) and (inv, 1): the four-wide slab test's operands
+#endif
 };
 
 PreparedRay prepare(const Ray& ray) {
@@ -317,6 +324,10 @@ PreparedRay prepare(const Ray& ray) {
   r.nearY = r.inv.y < 0.0f ? 4 : 1;
   r.nearZ = r.inv.z < 0.0f ? 5 : 2;
   r.maxT = ray.maxDistance;
+#if defined(__SSE2__)
+  r.o4 = _mm_setr_ps(r.o.x, r.o.y, r.o.z, 0.0f);
+  r.inv4 = _mm_setr_ps(r.inv.x, r.inv.y, r.inv.z, 1.0f);
+#endif
   return r;
 }
 
@@ -325,12 +336,32 @@ PreparedRay prepare(const Ray& ray) {
 inline float slab(const Aabb& b, const PreparedRay& r, float tmax) {
   static_assert(sizeof(Aabb) == 6 * sizeof(float));
   const float* f = &b.min.x;
+#if defined(__SSE2__)
+  // The three axes at once: min and max of the two crossings per axis give the near and far
+  // ones whatever the direction's signs (the same values as the sign-selected scalar form).
+  // Lane 3 holds no axis: it is set to the segment [0, tmax], which the reduction then applies.
+  const __m128 lo = _mm_loadu_ps(f);                       // min.x min.y min.z max.x
+  const __m128 hi = _mm_shuffle_ps(_mm_loadu_ps(f + 2),    // min.z max.x max.y max.z
+                                   _mm_loadu_ps(f + 2), _MM_SHUFFLE(0, 3, 2, 1));
+  const __m128 t0 = _mm_mul_ps(_mm_sub_ps(lo, r.o4), r.inv4);
+  const __m128 t1 = _mm_mul_ps(_mm_sub_ps(hi, r.o4), r.inv4);
+  const __m128 axes = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
+  __m128 tn = _mm_and_ps(_mm_min_ps(t0, t1), axes);  // lane 3: 0
+  __m128 tf = _mm_or_ps(_mm_and_ps(_mm_max_ps(t0, t1), axes),
+                        _mm_andnot_ps(axes, _mm_set1_ps(tmax)));  // lane 3: tmax
+  tn = _mm_max_ps(tn, _mm_shuffle_ps(tn, tn, _MM_SHUFFLE(1, 0, 3, 2)));
+  tn = _mm_max_ps(tn, _mm_shuffle_ps(tn, tn, _MM_SHUFFLE(2, 3, 0, 1)));
+  tf = _mm_min_ps(tf, _mm_shuffle_ps(tf, tf, _MM_SHUFFLE(1, 0, 3, 2)));
+  tf = _mm_min_ps(tf, _mm_shuffle_ps(tf, tf, _MM_SHUFFLE(2, 3, 0, 1)));
+  return _mm_comile_ss(tn, tf) ? _mm_cvtss_f32(tn) : kInf;
+#else
   const float tnx = (f[r.nearX] - r.o.x) * r.inv.x, tfx = (f[3 - r.nearX] - r.o.x) * r.inv.x;
   const float tny = (f[r.nearY] - r.o.y) * r.inv.y, tfy = (f[5 - r.nearY] - r.o.y) * r.inv.y;
   const float tnz = (f[r.nearZ] - r.o.z) * r.inv.z, tfz = (f[7 - r.nearZ] - r.o.z) * r.inv.z;
   const float tn = std::max(std::max(tnx, tny), std::max(tnz, 0.0f));
   const float tf = std::min(std::min(tfx, tfy), std::min(tfz, tmax));
   return tn <= tf ? tn : kInf;
+#endif
 }
 
 RayHit makeHit(const Primitive& prim, uint32_t index, const PreparedRay& r, float t, uint8_t piece,
