@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -91,6 +92,27 @@ struct Fixture {
   }
 };
 
+// Times @p cast(ray) -> distance (infinity for a miss) over the fixture's rays: the one loop that
+// every single-ray benchmark here shares, ours and Bullet's alike. Returns the hit fraction seen.
+template <class Cast>
+double timeCasts(benchmark::State& state, const Fixture& f, Cast&& cast) {
+  size_t i = 0, hits = 0;
+  for (auto _ : state) {
+    const float t = cast(f.rays[i]);
+    hits += std::isfinite(t);
+    benchmark::DoNotOptimize(t);
+    i = (i + 1) & (kRays - 1);
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()));
+  return double(hits) / double(std::max<int64_t>(1, state.iterations()));
+}
+
+// Our closest hit as a distance (infinity for a miss), for timeCasts().
+float oursFirstHit(const Shape& shape, const Ray& ray) {
+  const std::optional<RayHit> h = raycast(shape, ray);
+  return h ? h->distance : INFINITY;
+}
+
 const Fixture& procedural() {
   static const Fixture f(fixtures::proceduralMesh(), 77);
   return f;
@@ -98,24 +120,15 @@ const Fixture& procedural() {
 
 void BM_Raycast_Ours_Procedural(benchmark::State& state) {
   const Fixture& f = procedural();
-  size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(raycast(f.shape, f.rays[i]));
-    i = (i + 1) & (kRays - 1);
-  }
-  state.SetItemsProcessed(int64_t(state.iterations()));
+  timeCasts(state, f, [&](const Ray& r) { return oursFirstHit(f.shape, r); });
   f.counters(state);
 }
 BENCHMARK(BM_Raycast_Ours_Procedural);
 
 void BM_RaycastAny_Ours_Procedural(benchmark::State& state) {
   const Fixture& f = procedural();
-  size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(raycastAny(f.shape, f.rays[i]));
-    i = (i + 1) & (kRays - 1);
-  }
-  state.SetItemsProcessed(int64_t(state.iterations()));
+  state.counters["hit_fraction"] =
+      timeCasts(state, f, [&](const Ray& r) { return raycastAny(f.shape, r) ? 0.0f : INFINITY; });
 }
 BENCHMARK(BM_RaycastAny_Ours_Procedural);
 
@@ -182,12 +195,7 @@ void BM_Raycast_BulletCompound_Procedural(benchmark::State& state) {
   const Fixture& f = procedural();
   static fixtures::BulletCompound compound(f.shape);
   BulletCaster caster(compound.compound.get());
-  size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(caster.cast(f.rays[i]));
-    i = (i + 1) & (kRays - 1);
-  }
-  state.SetItemsProcessed(int64_t(state.iterations()));
+  timeCasts(state, f, [&](const Ray& r) { return caster.cast(r); });
   bulletErrors(state, f, caster);
 }
 BENCHMARK(BM_Raycast_BulletCompound_Procedural);
@@ -229,12 +237,7 @@ bool skipWithoutCamel(benchmark::State& state) {
 void BM_Raycast_Ours_CamelProxy(benchmark::State& state) {
   if (skipWithoutCamel(state)) return;
   const Fixture& f = *camel().proxy;
-  size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(raycast(f.shape, f.rays[i]));
-    i = (i + 1) & (kRays - 1);
-  }
-  state.SetItemsProcessed(int64_t(state.iterations()));
+  timeCasts(state, f, [&](const Ray& r) { return oursFirstHit(f.shape, r); });
   f.counters(state);
 }
 BENCHMARK(BM_Raycast_Ours_CamelProxy);
@@ -246,16 +249,8 @@ void BM_Raycast_BulletTriangleMesh_Camel(benchmark::State& state) {
   const Fixture& f = *camel().proxy;  // the same rays (aimed at the proxy's box)
   static fixtures::BulletTriangleMesh tri(camel().mesh);
   BulletCaster caster(tri.shape.get());
-  size_t i = 0, hits = 0;
-  for (auto _ : state) {
-    float t = caster.cast(f.rays[i]);
-    hits += std::isfinite(t);
-    benchmark::DoNotOptimize(t);
-    i = (i + 1) & (kRays - 1);
-  }
-  state.SetItemsProcessed(int64_t(state.iterations()));
+  state.counters["hit_fraction"] = timeCasts(state, f, [&](const Ray& r) { return caster.cast(r); });
   state.counters["triangles"] = double(camel().mesh.triangles.size());
-  state.counters["hit_fraction"] = double(hits) / double(std::max<int64_t>(1, state.iterations()));
 }
 BENCHMARK(BM_Raycast_BulletTriangleMesh_Camel);
 
@@ -264,12 +259,7 @@ void BM_Raycast_BulletCompound_CamelProxy(benchmark::State& state) {
   const Fixture& f = *camel().proxy;
   static fixtures::BulletCompound compound(f.shape);
   BulletCaster caster(compound.compound.get());
-  size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(caster.cast(f.rays[i]));
-    i = (i + 1) & (kRays - 1);
-  }
-  state.SetItemsProcessed(int64_t(state.iterations()));
+  timeCasts(state, f, [&](const Ray& r) { return caster.cast(r); });
   bulletErrors(state, f, caster);
 }
 BENCHMARK(BM_Raycast_BulletCompound_CamelProxy);

@@ -7,6 +7,10 @@ runs of CPU-time throughput, so load from other processes on a shared machine ma
 
     cmake --build build -j --target bench_raycast bench_pair bench_world
     python3 benchmarks/collision_table.py build [--repetitions 5] [--json out.json]
+                                                [--programs bench_raycast ...]
+
+--programs keeps only the rows of the named programs (e.g. to compare an older bench_raycast
+binary, alone in BUILD/benchmarks, against the current one).
 """
 import argparse
 import json
@@ -45,6 +49,8 @@ def run(build, program, reps):
     for b in json.loads(out)["benchmarks"]:
         if b.get("aggregate_name") == "median":
             results[b["run_name"]] = b
+        elif b.get("run_type") == "iteration" and reps == 1:  # no aggregates for one run
+            results[b["run_name"]] = b
     return results
 
 
@@ -60,10 +66,13 @@ def main():
     ap.add_argument("build", help="the CMake build folder")
     ap.add_argument("--repetitions", type=int, default=5)
     ap.add_argument("--json", help="also write the rows as JSON to this file")
+    ap.add_argument("--programs", nargs="+", help="only the rows of these programs")
     args = ap.parse_args()
     cache = {}
     rows = []
     for label, program, ours, peer in ROWS:
+        if args.programs and program not in args.programs:
+            continue
         if program not in cache:
             cache[program] = run(args.build, program, args.repetitions)
         res = cache[program]
