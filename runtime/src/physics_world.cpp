@@ -128,6 +128,29 @@ bool nearestAmong(const Shape& shape, std::span<const uint32_t> candidates, glm:
   return true;
 }
 
+// nearestWithin() for any shape: a few primitives (a typical body) are searched directly, with
+// their bounding spheres as the bound, which beats a tree traversal; larger shapes use the tree.
+bool nearestSmall(const Shape& shape, glm::vec3 p, float limit, ClosestPoint* out) {
+  const std::vector<Primitive>& prims = shape.primitives();
+  if (prims.size() > 8) return nearestWithin(shape, p, limit, out, nullptr);
+  float best = limit;
+  uint32_t winner = UINT32_MAX;
+  for (uint32_t i = 0; i < prims.size(); ++i) {
+    const Sphere& bs = prims[i].boundingSphere;
+    float reach = best + bs.radius;
+    glm::vec3 q = p - bs.center;
+    if (reach <= 0.0f || glm::dot(q, q) >= reach * reach) continue;
+    float d = signedDistance(prims[i], p);
+    if (d < best) {
+      best = d;
+      winner = i;
+    }
+  }
+  if (winner == UINT32_MAX) return false;
+  *out = closest(prims[winner], p);
+  return true;
+}
+
 float combineFriction(float a, float b) {
   return std::sqrt(a * b);
 }
@@ -351,12 +374,17 @@ void PhysicsWorld::step() {
   for (Cloth& c : cloths_) c.beginStep();
   for (int s = 0; s < settings_.substeps; ++s) {
     integrateBodies(h);
+    // World inverse inertia once per body for the position solve, at the predicted pose (the
+    // contacts' own small turns within the substep are not fed back into it), and again at
+    // the final pose for the velocity solve, which does not turn bodies.
+    refreshInverseInertia();
     for (Cloth& c : cloths_) c.integrateSubstep(settings_.gravity, h);
     for (Cloth& c : cloths_) c.solveSubstep(h);
     solveBodyContacts(h);
     solveParticleContacts(h, dt - float(s + 1) * h);
     updateBodyVelocities(h);
     for (Cloth& c : cloths_) c.velocitySubstep(h, settings_.maxLinearSpeed);
+    refreshInverseInertia();
     solveBodyVelocities(h);
   }
   for (Cloth& c : cloths_) c.endStep();
@@ -421,10 +449,19 @@ void PhysicsWorld::detectBodyContacts(float dt) {
   std::sort(pairs.begin(), pairs.end());
   stats_.bodyPairs = uint32_t(pairs.size());
 
+  // Samples of a against b's exact distance. Everything is done in a's body frame and b's shape
+  // frame with one composed rotation per pair, and a sample is transformed only when it comes
+  // within reach of b's bounding sphere (both are exact culls: a sample within its radius plus
+  // the margin of b's solid is within that of the sphere and of b's shape box).
   auto sampleAgainst = [&](uint32_t ia, uint32_t ib, float margin) {
     const RigidBody &a = bodies_[ia], &b = bodies_[ib];
-    Aabb box = expand(b.worldBounds(), margin);
     const Shape& shape = *b.shape;
+    const glm::quat toB = glm::conjugate(b.orientation);
+    const glm::quat aToB = toB * a.orientation;
+    const glm::vec3 aOriginInB = toB * (a.position - b.position) + b.localCenter;
+    const glm::vec3 bCenterInA = glm::conjugate(a.orientation) * (b.position - a.position);
+    const float reachB = b.boundingRadius + margin;
+    const Aabb box = shape.bounds();
     RigidContact c;
     c.a = ia;
     c.b = ib;
@@ -432,13 +469,16 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     c.dynamicFriction = combineFriction(a.dynamicFriction, b.dynamicFriction);
     c.restitution = std::max(a.restitution, b.restitution);
     for (const Sphere& s : a.samples) {
-      glm::vec3 w = a.toWorld(s.center);
-      if (w.x + s.radius < box.min.x || w.x - s.radius > box.max.x || w.y + s.radius < box.min.y ||
-          w.y - s.radius > box.max.y || w.z + s.radius < box.min.z || w.z - s.radius > box.max.z)
+      glm::vec3 off = s.center - bCenterInA;
+      float r = reachB + s.radius;
+      if (glm::dot(off, off) >= r * r) continue;
+      glm::vec3 p = aToB * s.center + aOriginInB;
+      float limit = s.radius + margin;
+      if (p.x + limit < box.min.x || p.x - limit > box.max.x || p.y + limit < box.min.y ||
+          p.y - limit > box.max.y || p.z + limit < box.min.z || p.z - limit > box.max.z)
         continue;
-      glm::vec3 p = b.worldToShape(w);
       ClosestPoint cp;
-      if (!nearestWithin(shape, p, s.radius + margin, &cp, nullptr)) continue;
+      if (!nearestSmall(shape, p, limit, &cp)) continue;
       c.sampleLocal = s.center;
       c.sampleRadius = s.radius;
       c.anchor = cp.point - b.localCenter;
@@ -456,6 +496,11 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     if (bi.type == RigidBodyType::Dynamic && !bi.awake && moving(bj)) bi.awake = true;
     if (bj.type == RigidBodyType::Dynamic && !bj.awake && moving(bi)) bj.awake = true;
     float margin = settings_.contactMargin + travel[i] + travel[j];
+    // Bounding spheres about the centres of mass apart by more than the margin: no sample of
+    // either can come within it of the other (boxes overlapping on all three axes say less).
+    glm::vec3 gap = bj.position - bi.position;
+    float reach = bi.boundingRadius + bj.boundingRadius + margin;
+    if (glm::dot(gap, gap) >= reach * reach) continue;
     sampleAgainst(i, j, margin);
     sampleAgainst(j, i, margin);
   }
@@ -669,8 +714,14 @@ void PhysicsWorld::integrateBodies(float h) {
   }
 }
 
+void PhysicsWorld::refreshInverseInertia() {
+  inverseInertia_.resize(bodies_.size());
+  for (size_t i = 0; i < bodies_.size(); ++i) inverseInertia_[i] = bodies_[i].inverseInertiaWorld();
+}
+
 void PhysicsWorld::solveBodyContacts(float h) {
   (void)h;  // contacts are hard (zero compliance): alpha / h^2 vanishes
+  const glm::mat3 zeroInertia(0.0f);
   const glm::vec3 gn = settings_.groundNormal;
   for (RigidContact& c : bodyContacts_) {
     c.lambda = 0.0f;
@@ -683,7 +734,8 @@ void PhysicsWorld::solveBodyContacts(float h) {
     float d = glm::dot(p2 - p1, n);
     if (!(d > 0.0f)) continue;
     glm::vec3 rA = p1 - a.position, rB = b ? p2 - b->position : glm::vec3(0.0f);
-    glm::mat3 iA = a.inverseInertiaWorld(), iB = b ? b->inverseInertiaWorld() : glm::mat3(0.0f);
+    const glm::mat3& iA = inverseInertia_[c.a];
+    const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
     c.vnBefore = glm::dot(n, pointVelocity(a, rA) - (b ? pointVelocity(*b, rB) : glm::vec3(0.0f)));
     float wA = generalizedInverseMass(a, iA, rA, n);
     float wB = b ? generalizedInverseMass(*b, iB, rB, n) : 0.0f;
@@ -698,14 +750,14 @@ void PhysicsWorld::solveBodyContacts(float h) {
     c.rB = rB;
     // Static friction (section 3.5): undo the relative tangential motion of the contact points
     // over the substep while the needed multiplier stays within the friction cone.
+    // The body point at rA now (R localA = rA, so no turn is needed) against where that body
+    // point was at the start of the substep.
     glm::vec3 localA = glm::conjugate(a.orientation) * rA;
-    glm::vec3 movedA = (a.position + a.orientation * localA) -
-                       (a.previousPosition + a.previousOrientation * localA);
+    glm::vec3 movedA = (a.position + rA) - (a.previousPosition + a.previousOrientation * localA);
     glm::vec3 movedB(0.0f);
     if (b) {
       glm::vec3 localB = glm::conjugate(b->orientation) * rB;
-      movedB = (b->position + b->orientation * localB) -
-               (b->previousPosition + b->previousOrientation * localB);
+      movedB = (b->position + rB) - (b->previousPosition + b->previousOrientation * localB);
     }
     glm::vec3 dp = movedA - movedB;
     glm::vec3 dpt = dp - glm::dot(dp, n) * n;
@@ -723,6 +775,7 @@ void PhysicsWorld::solveBodyContacts(float h) {
 }
 
 void PhysicsWorld::solveParticleContacts(float h, float remaining) {
+  const glm::mat3 zeroInertia(0.0f);
   // Fixed planes first: the particle alone moves (w_P lambda = d), friction as below.
   for (const PlaneContact& c : planeContacts_) {
     Cloth& cloth = cloths_[c.cloth];
@@ -773,7 +826,7 @@ void PhysicsWorld::solveParticleContacts(float h, float remaining) {
     float d = cloth.radius - glm::dot(x - surface, n);
     if (!(d > 0.0f)) continue;
     glm::vec3 r = body ? surface - body->position : glm::vec3(0.0f);
-    glm::mat3 iB = body ? body->inverseInertiaWorld() : glm::mat3(0.0f);
+    const glm::mat3& iB = body ? inverseInertia_[c.index] : zeroInertia;
     float wB = body ? generalizedInverseMass(*body, iB, r, n) : 0.0f;
     if (!(wP + wB > 0.0f)) continue;
     float lambda = d / (wP + wB);
@@ -813,12 +866,14 @@ void PhysicsWorld::updateBodyVelocities(float h) {
 // a velocity change through the tangential effective mass, so contacts that share a load (the
 // corners of a resting face) share its friction too.
 void PhysicsWorld::solveBodyVelocities(float h) {
+  const glm::mat3 zeroInertia(0.0f);
   const float restThreshold = 2.0f * glm::length(settings_.gravity) * h;
   for (RigidContact& c : bodyContacts_) {
     if (!(c.lambda > 0.0f)) continue;
     RigidBody& a = bodies_[c.a];
     RigidBody* b = c.b == kGround ? nullptr : &bodies_[c.b];
-    glm::mat3 iA = a.inverseInertiaWorld(), iB = b ? b->inverseInertiaWorld() : glm::mat3(0.0f);
+    const glm::mat3& iA = inverseInertia_[c.a];
+    const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
     auto effective = [&](glm::vec3 dir) {
       return generalizedInverseMass(a, iA, c.rA, dir) +
              (b ? generalizedInverseMass(*b, iB, c.rB, dir) : 0.0f);

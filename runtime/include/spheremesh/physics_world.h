@@ -187,6 +187,7 @@ class PhysicsWorld {
   void detectBodyContacts(float dt);
   void detectParticleContacts(float dt);
   void integrateBodies(float h);
+  void refreshInverseInertia();
   void solveBodyContacts(float h);
   void solveParticleContacts(float h, float remaining);
   void updateBodyVelocities(float h);
@@ -204,6 +205,7 @@ class PhysicsWorld {
   std::vector<PlaneContact> planeContacts_;
   std::vector<std::vector<ParticleHint>> particleHints_;
   std::vector<std::vector<uint32_t>> bodyCandidates_, colliderCandidates_;
+  std::vector<glm::mat3> inverseInertia_;  // per body, world frame, this substep
   std::map<std::tuple<const Shape*, float, int>,
            std::pair<std::shared_ptr<const Shape>, MassProperties>>
       massCache_;
