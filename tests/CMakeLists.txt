@@ -3,6 +3,10 @@
 find_package(GTest REQUIRED CONFIG)
 include(GoogleTest)
 
+# Every test runs with floating-point exceptions trapped (gtest_fp_main.cpp, fp_traps.h).
+add_library(spheremesh_test_main STATIC gtest_fp_main.cpp)
+target_link_libraries(spheremesh_test_main PUBLIC GTest::gtest)
+
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)
@@ -16,7 +20,7 @@ foreach(src ${test_sources})
     continue()
   endif()
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE SphereMesh::runtime GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE SphereMesh::runtime spheremesh_test_main)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/runtime/src)
   if(name MATCHES "^test_builder")
     target_link_libraries(${name} PRIVATE SphereMesh::builder)

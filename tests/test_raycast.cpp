@@ -16,6 +16,7 @@
 #include "random_sphere_meshes.h"
 #include "spheremesh/raycast.h"
 #include "spheremesh/shape.h"
+#include "fp_traps.h"
 
 namespace spheremesh {
 namespace {
@@ -356,7 +357,10 @@ TEST(RaycastShape, ZeroLengthAndDegenerateRays) {
   EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, -1}, 0.0f}));         // zero length, outside
   EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, -1}, 2.4f}));         // short of the surface
   EXPECT_TRUE(raycast(shape, {{2, 0, 3}, {0, 0, -1}, 2.5f + 1e-5f}));  // just reaching it
-  EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, NAN}}));              // NaN direction
+  {
+    test_support::FpTrapsOff nanOnPurpose;  // a NaN direction raises FE_INVALID by definition
+    EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, NAN}}));  // NaN direction
+  }
   EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, -1}, -1.0f}));        // negative length
 }
 

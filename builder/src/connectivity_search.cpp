@@ -122,11 +122,15 @@ Score evaluate(const Target& target, const State& s, const Move& mv, size_t newS
   for (const Elem& e : mv.added) added.push_back(makeGeom(mv.spheres, e));
   // One sphere around every added element: most points are farther from it than from the
   // solid, and skip the added elements at once.
-  dvec3 lo(INFINITY), hi(-INFINITY);
-  for (const ElemGeom& g : added) lo = glm::min(lo, g.bc - g.br), hi = glm::max(hi, g.bc + g.br);
-  const dvec3 allC = 0.5 * (lo + hi);
+  // (No elements added, no sphere: the box would be empty and its centre inf - inf.)
+  dvec3 allC(0.0);
   double allR = 0.0;
-  for (const ElemGeom& g : added) allR = std::max(allR, glm::length(g.bc - allC) + g.br);
+  if (!added.empty()) {
+    dvec3 lo(INFINITY), hi(-INFINITY);
+    for (const ElemGeom& g : added) lo = glm::min(lo, g.bc - g.br), hi = glm::max(hi, g.bc + g.br);
+    allC = 0.5 * (lo + hi);
+    for (const ElemGeom& g : added) allR = std::max(allR, glm::length(g.bc - allC) + g.br);
+  }
   Score sc;
   for (size_t i = 0; i < target.points.size(); ++i) {
     const dvec3& p = target.points[i];
