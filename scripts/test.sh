@@ -7,7 +7,7 @@
 #   scripts/test.sh [--no-sanitizers] [--no-fuzz] [--fuzz-seconds N]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-sanitizers=1 fuzz=1 fuzz_seconds=20
+sanitizers=1 fuzz=1 fuzz_seconds=30
 while (($#)); do
   case "$1" in
     --no-sanitizers) sanitizers=0 ;;
@@ -39,6 +39,8 @@ if ((sanitizers)); then
     -DSPHEREMESH_SANITIZE=address,undefined -DSPHEREMESH_BUILD_GUI=OFF \
     -DSPHEREMESH_BUILD_BENCHMARKS=OFF >/dev/null
   quiet_build "$here/build-asan"
+  # The soak tests run 10k steps here instead of 100k: every step costs ten times as much.
+  SPHEREMESH_SOAK_STEPS=10000 \
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" -E install_consumer
 
