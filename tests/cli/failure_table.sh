@@ -22,6 +22,10 @@ head -c 40 good.glb >truncated.glb
 mkdir adir
 cp good.sphere-mesh unreadable.sphere-mesh && chmod 000 unreadable.sphere-mesh
 cp good.sphere-mesh existing.ply
+printf '0 0 0\n1 2\n' >short.points
+printf '0 0 0 nan 0 1\n' >nan.rays
+printf 'select 0 1\ncollapse\nfrobnicate 3\n' >bad.script
+printf 'select 7\n' >range.script
 
 row() {
   local what=$1; shift
@@ -54,7 +58,24 @@ row "unwritable build output" "$tool" build "$mesh" -o /proc/out.sphere-mesh --s
 row "bad option value" "$tool" build "$mesh" -o out.sphere-mesh --spheres -3
 row "assess, missing model" "$tool" assess "$mesh" nothere.sphere-mesh
 row "sample, not .ply" "$tool" sample good.sphere-mesh -o cloud.txt
+row "query, missing points file" "$tool" query good.sphere-mesh --points nothere.txt
+row "query, a short points line" "$tool" query good.sphere-mesh --points short.points
+row "query, NaN ray direction" "$tool" query good.sphere-mesh --rays nan.rays
+# The GL programs, where this build has them (spheremesh runs them from its own folder).
+if [ -x "$(dirname "$tool")/spheremesh-edit" ]; then
+  row "edit, missing script" "$tool" edit good.sphere-mesh --headless --script nothere.txt --output out.sphere-mesh
+  row "edit, unknown operation" "$tool" edit good.sphere-mesh --headless --script bad.script --output out.sphere-mesh
+  row "edit, index out of range" "$tool" edit good.sphere-mesh --headless --script range.script --output out.sphere-mesh
+  row "edit, bad model" "$tool" edit truncated.sphere-mesh --headless --output out.sphere-mesh
+fi
+if [ -x "$(dirname "$tool")/spheremesh-view" ]; then
+  row "view, missing model" "$tool" view nothere.sphere-mesh --headless --screenshot out.png
+  row "view, bad target mesh" "$tool" view good.sphere-mesh --mesh nan.obj --headless --screenshot out.png
+fi
+if [ -x "$(dirname "$tool")/spheremesh-cloth" ]; then
+  row "cloth demo, bad frame count" "$tool" cloth --headless --frames -5
+fi
 echo
-ls out.* cloud.* 2>/dev/null | sed 's/^/left behind: /'
+ls out.* out.png cloud.* 2>/dev/null | sed 's/^/left behind: /'
 cmp -s good.sphere-mesh existing.ply && echo "existing.ply unchanged after the failed convert"
 rm -rf "$work"
