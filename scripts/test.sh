@@ -44,14 +44,15 @@ if ((sanitizers)); then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" -E install_consumer
 
-  # ThreadSanitizer on what runs on several threads: sampling and assessment.
+  # ThreadSanitizer on what runs on several threads: sampling and assessment (parallelFor) and
+  # the editor's live figures (a worker thread, cancelled by newer edits).
   echo "== threaded tests under ThreadSanitizer"
   cmake -S "$here" -B "$here/build-tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DSPHEREMESH_SANITIZE=thread -DSPHEREMESH_BUILD_BUILDER=OFF -DSPHEREMESH_BUILD_GUI=OFF \
+    -DSPHEREMESH_SANITIZE=thread -DSPHEREMESH_BUILD_GUI=OFF \
     -DSPHEREMESH_BUILD_BENCHMARKS=OFF >/dev/null
-  quiet_build "$here/build-tsan" --target test_sampling test_assessment
+  quiet_build "$here/build-tsan" --target test_sampling test_assessment test_editor_script
   TSAN_OPTIONS=halt_on_error=1 ctest --test-dir "$here/build-tsan" --output-on-failure \
-    -j "$jobs" -R '^(Rng|SampleBoundary|SampleTriangleMesh|Assess)\.'
+    -j "$jobs" -R '^(Rng|SampleBoundary|SampleTriangleMesh|Assess|EditorFigures)\.'
 fi
 
 if ((fuzz)); then

@@ -4,11 +4,15 @@
 // result equals the direct measurement).
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <thread>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "spheremesh/assessment.h"
 #include "spheremesh/editor/autosave.h"
 #include "spheremesh/editor/figures.h"
 #include "spheremesh/editor/script.h"
@@ -251,5 +255,40 @@ TEST(EditorFigures, BackgroundEqualsDirectMeasurement) {
   EXPECT_EQ(f->b2a, direct.b2a);
   EXPECT_EQ(f->vertexDistances, direct.vertexDistances);
   EXPECT_FALSE(measure(*target, SphereMesh{}, 100).error.empty());
+}
+
+TEST(EditorFigures, CancelledAssessmentStopsAndSaysSo) {
+  const TriangleMesh target = box();
+  std::atomic<bool> cancel{true};
+  AssessmentSettings s{.meshSamples = 200000, .boundarySamples = 200000};
+  s.cancel = &cancel;
+  const AssessmentResult r = assess(target, small(), s);
+  EXPECT_TRUE(r.cancelled);
+  cancel = false;
+  s.meshSamples = s.boundarySamples = 2000;
+  EXPECT_FALSE(assess(target, small(), s).cancelled);
+  const Figures f = measure(FitTarget(target), small(), 1000, false, 1, &cancel);
+  EXPECT_TRUE(f.error.empty());
+}
+
+TEST(EditorFigures, ABurstOfEditsCancelsStaleRunsAndEndsOnTheNewest) {
+  auto target = std::make_shared<const FitTarget>(box());
+  // Big enough that each measurement takes a while, so the burst lands while one runs.
+  LiveFigures live(target, 200000);
+  SphereMesh m = small();
+  live.request(m, 1, false);
+  live.wait();  // the shown figures are fresh: the next requests may cancel
+  for (uint64_t rev = 2; rev <= 6; ++rev) {
+    m.spheres[0].radius = 0.5f + 0.05f * float(rev);
+    live.request(m, rev, false);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  live.wait();
+  std::optional<Figures> f = live.latest();
+  ASSERT_TRUE(f.has_value());
+  EXPECT_EQ(f->revision, 6u);
+  EXPECT_TRUE(f->error.empty()) << f->error;
+  EXPECT_EQ(f->a2b, measure(*target, m, 200000).a2b);
+  EXPECT_GE(live.cancelledRuns(), 1u);
 }
 

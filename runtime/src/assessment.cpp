@@ -94,10 +94,19 @@ AssessmentResult assess(const TriangleMesh& mesh, const Shape& shape,
         sampleTriangleMesh(mesh, settings.meshSamples, settings.seed * 2 + 0);
     meshPoints.insert(meshPoints.end(), samples.begin(), samples.end());
   }
+  // Cancellation is polled per point (a relaxed load, nothing beside a distance query).
+  auto cancelled = [&] {
+    return settings.cancel && settings.cancel->load(std::memory_order_relaxed);
+  };
   std::vector<float> meshDistances(meshPoints.size());
   parallelFor(meshPoints.size(), settings.threads, [&](size_t i) {
+    if (cancelled()) return;
     meshDistances[i] = std::abs(shape.signedDistance(meshPoints[i].position));
   });
+  if (cancelled()) {
+    result.cancelled = true;
+    return result;
+  }
   std::vector<char> counted(meshPoints.size(), 1);
   for (size_t i = 0; i < vertexCount; ++i) counted[i] = meshPoints[i].element != UINT32_MAX;
   result.meshToSphereMesh = summarize(meshDistances, counted, vertexCount, result.diagonal);
@@ -112,8 +121,13 @@ AssessmentResult assess(const TriangleMesh& mesh, const Shape& shape,
   result.boundaryComplete = boundary.complete;
   const TriangleMeshDistance tmd(mesh);
   std::vector<float> boundaryDistances(boundary.points.size());
-  parallelFor(boundary.points.size(), settings.threads,
-              [&](size_t i) { boundaryDistances[i] = tmd.distance(boundary.points[i].position); });
+  parallelFor(boundary.points.size(), settings.threads, [&](size_t i) {
+    if (!cancelled()) boundaryDistances[i] = tmd.distance(boundary.points[i].position);
+  });
+  if (cancelled()) {
+    result.cancelled = true;
+    return result;
+  }
   result.sphereMeshToMesh = summarize(
       boundaryDistances, std::vector<char>(boundaryDistances.size(), 1), 0, result.diagonal);
 

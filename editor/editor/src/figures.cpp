@@ -11,7 +11,7 @@
 namespace spheremesh::editor {
 
 Figures measure(const FitTarget& target, const SphereMesh& mesh, size_t samples, bool perVertex,
-                uint64_t revision) {
+                uint64_t revision, const std::atomic<bool>* cancel) {
   Figures f;
   f.revision = revision;
   const auto t0 = std::chrono::steady_clock::now();
@@ -22,7 +22,9 @@ Figures measure(const FitTarget& target, const SphereMesh& mesh, size_t samples,
     s.boundarySamples = samples;
     s.keepPerPoint = perVertex;
     s.threads = 1;  // the editor shares the machine with the window; one core is enough
+    s.cancel = cancel;
     AssessmentResult r = assess(target.mesh(), mesh, s);
+    if (r.cancelled) throw Error("cancelled: a newer edit came");
     f.a2b = r.meshToSphereMesh.maxPercent;
     f.b2a = r.sphereMeshToMesh.maxPercent;
     f.a2bMean = r.meshToSphereMesh.meanPercent;
@@ -50,6 +52,7 @@ LiveFigures::~LiveFigures() {
   {
     std::lock_guard lock(mutex_);
     stop_ = true;
+    cancel_ = true;
   }
   wake_.notify_all();
   worker_.join();
@@ -62,6 +65,10 @@ void LiveFigures::request(const SphereMesh& mesh, uint64_t revision, bool perVer
     pendingRevision_ = revision;
     pendingPerVertex_ = perVertex;
     ++requested_;
+    // Cancel the running measurement for this newer one, unless the figures shown are already
+    // older than kRefresh: during a long drag every request would cancel the one before and
+    // nothing would ever show, so then the running one finishes and is shown first.
+    if (running_ && std::chrono::steady_clock::now() - published_ < kRefresh) cancel_ = true;
   }
   wake_.notify_all();
 }
@@ -74,6 +81,11 @@ std::optional<Figures> LiveFigures::latest() const {
 bool LiveFigures::updating() const {
   std::lock_guard lock(mutex_);
   return pending_.has_value() || running_;
+}
+
+uint64_t LiveFigures::cancelledRuns() const {
+  std::lock_guard lock(mutex_);
+  return cancelledRuns_;
 }
 
 void LiveFigures::wait() const {
@@ -91,13 +103,21 @@ void LiveFigures::run() {
     const uint64_t revision = pendingRevision_;
     const bool perVertex = pendingPerVertex_;
     running_ = true;
+    cancel_ = false;
     lock.unlock();
-    Figures f = measure(*target_, mesh, samples_, perVertex, revision);
+    Figures f = measure(*target_, mesh, samples_, perVertex, revision, &cancel_);
     lock.lock();
     running_ = false;
+    if (cancel_) {
+      // Superseded mid-run: nothing worth showing; the newer request (or stop) is next.
+      ++cancelledRuns_;
+      if (!pending_) done_.notify_all();
+      continue;
+    }
     // Published even when a newer request is pending: these are closer to the current mesh
     // than what is shown, and updating() stays true until the newest is measured.
     latest_ = std::move(f);
+    published_ = std::chrono::steady_clock::now();
     if (!pending_) done_.notify_all();
   }
 }

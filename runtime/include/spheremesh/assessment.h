@@ -10,6 +10,7 @@
 /// that holds it deepest). dA -> M: area-uniform samples of the boundary (sampleBoundary()),
 /// each at its exact distance to the nearest triangle (TriangleMeshDistance).
 
+#include <atomic>
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -32,6 +33,10 @@ struct AssessmentSettings {
   /// count). The result is bit-identical for every value: points are drawn serially and sums
   /// are taken in point order.
   unsigned threads = 1;
+  /// When set, assess() reads it between points and stops as soon as it turns true, returning
+  /// a result with `cancelled` set and figures that mean nothing (an interactive caller whose
+  /// input changed: the editor's live figures).
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 /// Statistics of one direction of the distance.
@@ -52,6 +57,7 @@ struct AssessmentResult {
   float diagonal = 0.0f;          ///< The mesh's bounding-box diagonal (the percentage unit).
   double boundaryArea = 0.0;      ///< Estimated area of dA, from the boundary sampling.
   bool boundaryComplete = false;  ///< False when the boundary sampling gave up early.
+  bool cancelled = false;         ///< True when AssessmentSettings::cancel stopped it early.
 
   /// With keepPerPoint: the mesh points, first every vertex (point i is vertex i, element an
   /// incident face or UINT32_MAX for a vertex in no face, which is left out of the statistics),

@@ -4,6 +4,8 @@
 /// the exact assessment (assessment.h) with fewer samples, computed on a background thread
 /// after each edit so the interaction never waits for them.
 
+#include <chrono>
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -38,12 +40,14 @@ struct Figures {
 /// target's vertices); @p perVertex keeps the vertex distances. Never throws: a failure is
 /// reported in Figures::error.
 Figures measure(const FitTarget& target, const SphereMesh& mesh, size_t samples,
-                bool perVertex = false, uint64_t revision = 0);
+                bool perVertex = false, uint64_t revision = 0,
+                const std::atomic<bool>* cancel = nullptr);
 
 /// One worker thread that measures the latest requested sphere-mesh. A request made while it
-/// measures an older one supersedes it (assess() cannot be interrupted, so the stale result is
-/// dropped when it finishes and the newest request runs next): the figures shown always catch
-/// up with the last edit.
+/// measures an older one cancels that measurement (AssessmentSettings::cancel) and the newest
+/// runs next, so an edit's figures never wait for a stale measurement; except when the figures
+/// shown are over half a second old (a long drag), where the running one finishes and shows
+/// first. The figures shown always catch up with the last edit.
 class LiveFigures {
  public:
   /// Starts the worker for @p target with @p samples per side.
@@ -61,6 +65,8 @@ class LiveFigures {
   bool updating() const;
   /// Blocks until the last request is measured (for headless runs and tests).
   void wait() const;
+  /// Measurements stopped early because a newer request came (for tests and the status line).
+  uint64_t cancelledRuns() const;
 
  private:
   void run();
@@ -72,6 +78,11 @@ class LiveFigures {
   std::optional<SphereMesh> pending_;
   uint64_t pendingRevision_ = 0, requested_ = 0;
   bool pendingPerVertex_ = false, running_ = false, stop_ = false;
+  std::atomic<bool> cancel_{false};  // set by request() and the destructor while running_
+  uint64_t cancelledRuns_ = 0;
+  std::chrono::steady_clock::time_point published_ = std::chrono::steady_clock::now();
+  // A request cancels the running measurement only while the shown figures are younger.
+  static constexpr std::chrono::milliseconds kRefresh{500};
   std::optional<Figures> latest_;
   std::thread worker_;
 };
