@@ -31,6 +31,10 @@
 #include <cassert>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <glm/geometric.hpp>
 
 namespace spheremesh {
@@ -153,7 +157,11 @@ inline void triangleCrossing(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 o,
 }
 
 // The crossings of one primitive with the line o + t d (o already moved near the primitive).
-inline Crossings primitiveCrossings(const Primitive& prim, glm::vec3 o, glm::vec3 d) {
+// With @p entryFrom finite, the caller needs only an entry at t >= entryFrom (a first hit from
+// outside): when a wedge's entering tangent triangle gives one, the exit is left unsolved (set
+// to the entry). The entry is the same either way.
+inline Crossings primitiveCrossings(const Primitive& prim, glm::vec3 o, glm::vec3 d,
+                                    float entryFrom = kInf) {
   Crossings x;
   float t0, t1;
   switch (prim.kind) {
@@ -182,15 +190,39 @@ inline Crossings primitiveCrossings(const Primitive& prim, glm::vec3 o, glm::vec
         return x;
     }
     if (lo > hi + 1e-5f * prim.boundingSphere.radius) return x;
-    uint8_t piece = kPlus;
-    for (const glm::vec3* n : {&prim.nPlus, &prim.nMinus}) {
-      triangleCrossing(prim.corners[0].center + prim.corners[0].radius * *n,
-                       prim.corners[1].center + prim.corners[1].radius * *n,
-                       prim.corners[2].center + prim.corners[2].radius * *n, o, d, piece++, x);
+    // A line crosses a convex body's boundary twice: where it crosses a tangent triangle against
+    // the triangle's outward normal (n+ or n-), that is the entry; along it, the exit. Entering
+    // triangles first, so that a first hit from outside can stop at one.
+    const bool plusEnters = glm::dot(prim.nPlus, d) < 0.0f;
+    const bool minusEnters = glm::dot(prim.nMinus, d) < 0.0f;
+    Crossings enter, leave;
+    for (int k = 0; k < 2; ++k) {
+      // k = 0: the minus triangle when only it enters; else the plus one (then the other).
+      const bool plus = (k == 0) != (minusEnters && !plusEnters);
+      const glm::vec3& n = plus ? prim.nPlus : prim.nMinus;
+      const bool enters = plus ? plusEnters : minusEnters;
+      triangleCrossing(prim.corners[0].center + prim.corners[0].radius * n,
+                       prim.corners[1].center + prim.corners[1].radius * n,
+                       prim.corners[2].center + prim.corners[2].radius * n, o, d,
+                       plus ? kPlus : kMinus, enters ? enter : leave);
+      if (k == 0 && enters && enter.any() && enter.lo >= entryFrom) {
+        enter.hi = enter.lo, enter.hiPiece = enter.loPiece;
+        return enter;
+      }
     }
-    // Both tangent triangles crossed: those are the entry and the exit (a convex body's boundary
-    // meets a line twice), so the edge cones need no test.
-    if (x.any() && x.lo < x.hi) return x;
+    // An entry and an exit on the tangent triangles: the edge cones need no test.
+    if (enter.any() && leave.any() && enter.lo < leave.hi) {
+      x.add(enter.lo, enter.loPiece), x.add(leave.hi, leave.hiPiece);
+      return x;
+    }
+    if (enter.any() || leave.any()) {
+      for (uint8_t i = 0; i < 3; ++i) coneCrossings(prim.cones[i], i, o, d, x);
+      // A triangle crossed decides its end (the cones' crossings near the seam may differ from
+      // it by rounding).
+      if (enter.any()) x.lo = enter.lo, x.loPiece = enter.loPiece, x.hi = std::max(x.hi, x.lo);
+      if (leave.any()) x.hi = leave.hi, x.hiPiece = leave.hiPiece, x.lo = std::min(x.lo, x.hi);
+      return x;
+    }
   }
   for (uint8_t i = 0; i < 3; ++i) coneCrossings(prim.cones[i], i, o, d, x);
   return x;
@@ -228,22 +260,41 @@ struct Span {
   uint8_t enterPiece, exitPiece;
 };
 
-// intersectLine() without the normalisation check: bounding-sphere rejection, then the
-// crossings from an origin moved next to the primitive.
-// With @p beyond, a primitive whose bounding sphere is entered after it is skipped (first hits).
-inline bool lineInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, Span& out,
-                         float beyond = kInf) {
+// Where the line meets a primitive's bounding sphere: the shift that moves the origin next to the
+// sphere's centre (the precision step above) and the sphere's interval [shift - half, shift +
+// half], a conservative bound of the primitive's. False when the line misses the sphere.
+struct SphereBound {
+  float shift, half;
+};
+
+// @p offset, when given, receives the moved origin relative to the centre.
+inline bool boundingInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, SphereBound& out,
+                             glm::vec3* offset = nullptr) {
   const Sphere& bs = prim.boundingSphere;
   const float shift = glm::dot(bs.center - o, d);
-  const glm::vec3 near = o + shift * d;
-  const glm::vec3 off = near - bs.center;
+  const glm::vec3 off = o + shift * d - bs.center;
   const float h = bs.radius * bs.radius - glm::dot(off, off);
   if (h < 0.0f) return false;
-  if (beyond < kInf && shift - std::sqrt(h) > beyond) return false;
-  Crossings x = primitiveCrossings(prim, near, d);
+  out = {shift, std::sqrt(h)};
+  if (offset) *offset = off;
+  return true;
+}
+
+// The exact interval once the bounding sphere is known to be met: the crossings from the origin
+// moved by @p shift.
+inline bool exactInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, float shift, Span& out,
+                          bool entryOnly = false) {
+  Crossings x = primitiveCrossings(prim, o + shift * d, d, entryOnly ? -shift : kInf);
   if (!x.any()) return false;
   out = {x.lo + shift, x.hi + shift, x.loPiece, x.hiPiece};
   return true;
+}
+
+// intersectLine() without the normalisation check: bounding-sphere rejection, then the
+// crossings from an origin moved next to the primitive.
+inline bool lineInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, Span& out) {
+  SphereBound b;
+  return boundingInterval(prim, o, d, b) && exactInterval(prim, o, d, b.shift, out);
 }
 
 // A ray prepared for traversal: unit direction, its reciprocal (zero components replaced by a
@@ -254,6 +305,9 @@ struct PreparedRay {
   float maxT;
   int nearX, nearY, nearZ;
   bool valid;
+#if defined(__SSE2__)
+  __m128 o4, inv4;  // (o, 0) and (inv, 1): the four-wide slab test's operands
+#endif
 };
 
 PreparedRay prepare(const Ray& ray) {
@@ -270,6 +324,10 @@ PreparedRay prepare(const Ray& ray) {
   r.nearY = r.inv.y < 0.0f ? 4 : 1;
   r.nearZ = r.inv.z < 0.0f ? 5 : 2;
   r.maxT = ray.maxDistance;
+#if defined(__SSE2__)
+  r.o4 = _mm_setr_ps(r.o.x, r.o.y, r.o.z, 0.0f);
+  r.inv4 = _mm_setr_ps(r.inv.x, r.inv.y, r.inv.z, 1.0f);
+#endif
   return r;
 }
 
@@ -278,12 +336,32 @@ PreparedRay prepare(const Ray& ray) {
 inline float slab(const Aabb& b, const PreparedRay& r, float tmax) {
   static_assert(sizeof(Aabb) == 6 * sizeof(float));
   const float* f = &b.min.x;
+#if defined(__SSE2__)
+  // The three axes at once: min and max of the two crossings per axis give the near and far
+  // ones whatever the direction's signs (the same values as the sign-selected scalar form).
+  // Lane 3 holds no axis: it is set to the segment [0, tmax], which the reduction then applies.
+  const __m128 lo = _mm_loadu_ps(f);                       // min.x min.y min.z max.x
+  const __m128 hi = _mm_shuffle_ps(_mm_loadu_ps(f + 2),    // min.z max.x max.y max.z
+                                   _mm_loadu_ps(f + 2), _MM_SHUFFLE(0, 3, 2, 1));
+  const __m128 t0 = _mm_mul_ps(_mm_sub_ps(lo, r.o4), r.inv4);
+  const __m128 t1 = _mm_mul_ps(_mm_sub_ps(hi, r.o4), r.inv4);
+  const __m128 axes = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
+  __m128 tn = _mm_and_ps(_mm_min_ps(t0, t1), axes);  // lane 3: 0
+  __m128 tf = _mm_or_ps(_mm_and_ps(_mm_max_ps(t0, t1), axes),
+                        _mm_andnot_ps(axes, _mm_set1_ps(tmax)));  // lane 3: tmax
+  tn = _mm_max_ps(tn, _mm_shuffle_ps(tn, tn, _MM_SHUFFLE(1, 0, 3, 2)));
+  tn = _mm_max_ps(tn, _mm_shuffle_ps(tn, tn, _MM_SHUFFLE(2, 3, 0, 1)));
+  tf = _mm_min_ps(tf, _mm_shuffle_ps(tf, tf, _MM_SHUFFLE(1, 0, 3, 2)));
+  tf = _mm_min_ps(tf, _mm_shuffle_ps(tf, tf, _MM_SHUFFLE(2, 3, 0, 1)));
+  return _mm_comile_ss(tn, tf) ? _mm_cvtss_f32(tn) : kInf;
+#else
   const float tnx = (f[r.nearX] - r.o.x) * r.inv.x, tfx = (f[3 - r.nearX] - r.o.x) * r.inv.x;
   const float tny = (f[r.nearY] - r.o.y) * r.inv.y, tfy = (f[5 - r.nearY] - r.o.y) * r.inv.y;
   const float tnz = (f[r.nearZ] - r.o.z) * r.inv.z, tfz = (f[7 - r.nearZ] - r.o.z) * r.inv.z;
   const float tn = std::max(std::max(tnx, tny), std::max(tnz, 0.0f));
   const float tf = std::min(std::min(tfx, tfy), std::min(tfz, tmax));
   return tn <= tf ? tn : kInf;
+#endif
 }
 
 RayHit makeHit(const Primitive& prim, uint32_t index, const PreparedRay& r, float t, uint8_t piece,
@@ -355,6 +433,117 @@ std::optional<RayHit> exitFromInside(const Shape& shape, const PreparedRay& r) {
   return makeHit(shape.primitives()[prim], prim, r, cur, piece, true);
 }
 
+// Conservative bound of a primitive's interval along the ray: its bounding sphere's (which also
+// gives the precision shift), cut by its box entry @p tbox and its supporting half-spaces. False
+// when the ray cannot meet the primitive at t >= 0, or only after @p limit; else @p bound is at
+// most its entry.
+inline bool entryBound(const Primitive& prim, const RayBound& rb, const PreparedRay& r, float tbox,
+                       float limit, float& shift, float& bound) {
+  SphereBound sb;
+  glm::vec3 q;  // the origin moved next to the bounding sphere's centre, relative to it
+  if (!boundingInterval(prim, r.o, r.d, sb, &q) || sb.shift + sb.half < 0.0f ||
+      std::max(tbox, sb.shift - sb.half) > limit)
+    return false;
+  shift = sb.shift;
+  float lo = -sb.half, hi = sb.half;  // relative to shift
+  const float localLimit = limit - shift;
+  for (uint32_t i = 0; i < rb.count; ++i) {
+    const glm::vec4& p = rb.planes[i];
+    const float a = p.x * q.x + p.y * q.y + p.z * q.z - p.w;
+    const float b = p.x * r.d.x + p.y * r.d.y + p.z * r.d.z;
+    // |b| tiny: parallel to the plane (the quotient could overflow); inside or out as a says.
+    if (std::abs(b) < 1e-20f) {
+      if (a > 0.0f) return false;
+      continue;
+    }
+    const float t = -a / b;
+    if (b > 0.0f) {
+      hi = std::min(hi, t);
+    } else {
+      lo = std::max(lo, t);
+      if (lo > localLimit) return false;
+    }
+  }
+  // The half-spaces' offsets are grown, so rounding cannot make a grazing ray miss them; the box
+  // entry is compared with the same slack as the tangent-plane cull.
+  lo = std::max(lo + shift, tbox);
+  if (lo > hi + shift + 1e-5f * prim.boundingSphere.radius || hi + shift < 0.0f) return false;
+  bound = lo;
+  return true;
+}
+
+// A primitive waiting for its exact test in firstEntry(): a lower bound of its entry (the later of
+// its box's and its bounding sphere's) and the bounding sphere's shift.
+struct Candidate {
+  float bound;
+  float shift;
+  uint32_t item;
+};
+
+// Closest-hit state of firstEntry(): exact tests are deferred and run in order of the candidates'
+// entry bounds, so a primitive whose bound lies past the best entry found is never tested exactly
+// (on overlapping sphere-meshes most are).
+struct FirstEntry {
+  static constexpr int kPending = 32;
+  const std::vector<Primitive>& prims;
+  const PreparedRay& r;
+  float best;
+  uint32_t winner = kNoPrimitive;
+  uint8_t piece = 0;
+  bool inside = false;
+  int head = 0, count = 0;       // pending[head, count) is waiting, sorted by (bound, item)
+  Candidate pending[kPending];  // left uninitialised: only [head, count) is read
+
+  FirstEntry(const std::vector<Primitive>& p, const PreparedRay& ray)
+      : prims(p), r(ray), best(ray.maxT) {}
+
+  // True while some candidate waits.
+  bool waiting() const { return head < count; }
+
+  // Adds a candidate in order (false when there is no room: flush first).
+  bool push(const Candidate& c) {
+    if (count == kPending) {
+      if (head == 0) return false;
+      std::copy(pending + head, pending + count, pending);
+      count -= head, head = 0;
+    }
+    int j = count++;
+    for (; j > head && (pending[j - 1].bound > c.bound ||
+                        (pending[j - 1].bound == c.bound && pending[j - 1].item > c.item));
+         --j)
+      pending[j] = pending[j - 1];
+    pending[j] = c;
+    return true;
+  }
+
+  // Exact tests of the waiting candidates whose bound is at most @p limit, nearest bound first;
+  // the others keep waiting (all are dropped once the next is past best). Stops with inside set
+  // when some primitive holds the origin.
+  void flush(float limit) {
+    for (; head < count; ++head) {
+      const Candidate& c = pending[head];
+      if (c.bound > best) {
+        head = count = 0;
+        return;
+      }
+      if (c.bound > limit) return;
+      Span iv;
+      if (!exactInterval(prims[c.item], r.o, r.d, c.shift, iv, true) || iv.exit < 0.0f) continue;
+      if (iv.enter < 0.0f) {
+        inside = true;
+        return;
+      }
+      // Ties go to the lower primitive index, so the answer does not depend on the visit order.
+      if (iv.enter < best || (iv.enter == best && c.item < winner)) {
+        best = iv.enter;
+        piece = iv.enterPiece;
+        winner = c.item;
+      }
+    }
+    head = count = 0;
+  }
+};
+
 // Front-to-back traversal for the first entry; sets @p inside (and stops) when some primitive
 // holds the origin. With @p any, stops at the first entry found.
 uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& best, uint8_t& piece,
@@ -362,10 +551,37 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
   const Bvh& bvh = shape.bvh();
   const auto& nodes = bvh.nodes();
   const auto& prims = shape.primitives();
+  FirstEntry fe(prims, r);
   best = r.maxT;
   inside = false;
-  uint32_t winner = kNoPrimitive;
-  if (nodes.empty()) return winner;
+  if (nodes.empty()) return kNoPrimitive;
+  uint32_t found = kNoPrimitive;  // with any: the primitive found
+  // One candidate whose box the ray enters at tbox; true to stop (inside, or any hit found).
+  auto consider = [&](uint32_t item, float tbox) {
+    float shift, bound;
+    if (!entryBound(prims[item], shape.rayBounds()[item], r, tbox, fe.best, shift, bound))
+      return false;
+    if (any) {
+      Span iv;
+      if (!exactInterval(prims[item], r.o, r.d, shift, iv, true) || iv.exit < 0.0f ||
+          iv.enter > fe.best)
+        return false;
+      if (iv.enter < 0.0f) {
+        fe.inside = true;
+        return true;
+      }
+      fe.best = iv.enter;
+      fe.piece = iv.enterPiece;
+      found = item;
+      return true;
+    }
+    if (!fe.push({bound, shift, item})) {
+      fe.flush(kInf);
+      if (fe.inside) return true;
+      fe.push({bound, shift, item});
+    }
+    return false;
+  };
   struct Entry {
     uint32_t node;
     float t;
@@ -373,32 +589,27 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
   Entry stack[Bvh::kMaxDepth];
   int top = 0;
   uint32_t node = 0;
-  float tnode = slab(nodes[0].box, r, best);
+  float tnode = slab(nodes[0].box, r, fe.best);
   for (;;) {
-    if (tnode <= best) {
+    // Candidates met before this node's box may settle the answer without opening it.
+    if (fe.waiting() && tnode <= fe.best) {
+      fe.flush(tnode);
+      if (fe.inside) break;
+    }
+    if (tnode <= fe.best) {
       const Bvh::Node& n = nodes[node];
       if (n.leaf()) {
-        for (uint32_t k = n.offset, end = n.offset + n.count; k < end; ++k) {
-          if (!(slab(bvh.itemBoxes()[k], r, best) <= best)) continue;
-          Span iv;
-          const uint32_t item = bvh.items()[k];
-          if (!lineInterval(prims[item], r.o, r.d, iv, best) || iv.exit < 0.0f) continue;
-          if (iv.enter < 0.0f) {
-            inside = true;
-            return kNoPrimitive;
-          }
-          if (iv.enter <= best) {
-            best = iv.enter;
-            piece = iv.enterPiece;
-            winner = item;
-            if (any) return winner;
-          }
+        bool stop = false;
+        for (uint32_t k = n.offset, end = n.offset + n.count; k < end && !stop; ++k) {
+          const float tbox = slab(bvh.itemBoxes()[k], r, fe.best);
+          if (tbox <= fe.best) stop = consider(bvh.items()[k], tbox);
         }
+        if (stop) break;
       } else {
         uint32_t a = node + 1, b = n.offset;
-        float ta = slab(nodes[a].box, r, best), tb = slab(nodes[b].box, r, best);
+        float ta = slab(nodes[a].box, r, fe.best), tb = slab(nodes[b].box, r, fe.best);
         if (tb < ta) std::swap(a, b), std::swap(ta, tb);
-        if (tb <= best) stack[top++] = {b, tb};
+        if (tb <= fe.best) stack[top++] = {b, tb};
         node = a;
         tnode = ta;
         continue;
@@ -409,7 +620,12 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
     node = stack[top].node;
     tnode = stack[top].t;
   }
-  return winner;
+  if (!fe.inside && fe.waiting()) fe.flush(kInf);
+  inside = fe.inside;
+  if (inside) return kNoPrimitive;
+  best = fe.best;
+  piece = fe.piece;
+  return any ? found : fe.winner;
 }
 
 std::optional<RayHit> castPrepared(const Shape& shape, const PreparedRay& r) {
