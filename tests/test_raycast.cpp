@@ -14,10 +14,7 @@
 #include <glm/geometric.hpp>
 
 #include "random_sphere_meshes.h"
-#if __has_include("fp_traps.h")
 #include "fp_traps.h"
-#define HAVE_FP_TRAPS 1
-#endif
 #include "spheremesh/raycast.h"
 #include "spheremesh/shape.h"
 
@@ -361,9 +358,7 @@ TEST(RaycastShape, ZeroLengthAndDegenerateRays) {
   EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, -1}, 2.4f}));         // short of the surface
   EXPECT_TRUE(raycast(shape, {{2, 0, 3}, {0, 0, -1}, 2.5f + 1e-5f}));  // just reaching it
   EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, -1}, -1.0f}));        // negative length
-#if HAVE_FP_TRAPS
   test_support::FpTrapsOff nanOnPurpose;  // a NaN direction raises FE_INVALID by definition
-#endif
   EXPECT_FALSE(raycast(shape, {{2, 0, 3}, {0, 0, NAN}}));  // NaN direction
 }
 
