@@ -46,10 +46,19 @@ float generalizedInverseMass(const RigidBody& b, const glm::mat3& invInertia, gl
 }
 
 // Eq. 6-9: a positional impulse p at offset r moves the centre by p/m and turns by I^-1 (r x p).
+// |x| <= |x|_1: a bound without a square root.
+float norm1(glm::vec3 v) {
+  return std::abs(v.x) + std::abs(v.y) + std::abs(v.z);
+}
+
 void applyPositionImpulse(RigidBody& b, const glm::mat3& invInertia, glm::vec3 r, glm::vec3 p) {
   if (!b.movable()) return;
-  b.position += p * b.inverseMass;
+  glm::vec3 dx = p * b.inverseMass;
+  b.position += dx;
   glm::vec3 w = invInertia * glm::cross(r, p);
+  // normalize(q + (w, 0) q / 2) turns by 2 atan(|w| / 2) <= |w|.
+  b.sweptDistance += norm1(dx) + norm1(w) * b.boundingRadius;
+  b.sweptAngle += norm1(w);
   glm::quat dq(0.0f, w.x, w.y, w.z);
   b.orientation = glm::normalize(b.orientation + 0.5f * (dq * b.orientation));
 }
@@ -197,6 +206,8 @@ struct PhysicsWorld::RigidContact {
   float sampleRadius = 0.0f;
   glm::vec3 anchor{0.0f};  // b-local surface point (unused for the ground)
   glm::vec3 normal{0.0f};  // b-local outward normal, or the world ground normal
+  // Separation when last evaluated (<= 0: touching) and the bodies' swept bounds then.
+  float gap = 0.0f, sweptA = 0.0f, sweptB = 0.0f, turnedB = 0.0f;
   float staticFriction = 0.0f, dynamicFriction = 0.0f, restitution = 0.0f;
   // Substep state of the last position solve.
   glm::vec3 n{0.0f}, rA{0.0f}, rB{0.0f};
@@ -411,6 +422,7 @@ void PhysicsWorld::updateColliders(float dt) {
 void PhysicsWorld::detectBodyContacts(float dt) {
   bodyContacts_.clear();
   const size_t n = bodies_.size();
+  for (RigidBody& b : bodies_) b.sweptDistance = b.sweptAngle = 0.0f;
   // Broad phase: sort and sweep along x over boxes grown by each body's travel in this step.
   std::vector<Aabb> boxes(n);
   std::vector<float> travel(n, 0.0f);
@@ -483,6 +495,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       c.sampleRadius = s.radius;
       c.anchor = cp.point - b.localCenter;
       c.normal = cp.normal;
+      c.gap = cp.distance - s.radius;
       bodyContacts_.push_back(c);
     }
   };
@@ -523,6 +536,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
         if (height >= margin) continue;
         c.sampleLocal = s.center;
         c.sampleRadius = s.radius;
+        c.gap = height;
         bodyContacts_.push_back(c);
       }
     }
@@ -709,6 +723,8 @@ void PhysicsWorld::integrateBodies(float h) {
     }
     b.position += h * b.linearVelocity;
     glm::vec3 w = b.angularVelocity;
+    b.sweptDistance += h * (norm1(b.linearVelocity) + norm1(w) * b.boundingRadius);
+    b.sweptAngle += h * norm1(w);
     glm::quat dq(0.0f, w.x, w.y, w.z);
     b.orientation = glm::normalize(b.orientation + (0.5f * h) * (dq * b.orientation));
   }
@@ -728,10 +744,26 @@ void PhysicsWorld::solveBodyContacts(float h) {
     RigidBody& a = bodies_[c.a];
     RigidBody* b = c.b == kGround ? nullptr : &bodies_[c.b];
     if (!a.movable() && !(b && b->movable())) continue;
+    // A speculative contact that cannot have closed yet is skipped without evaluating it. Since
+    // it was last evaluated the sample's surface point moved at most sa + r tb, the anchor at
+    // most sb, and the normal turned at most tb, so the depth d = (p2 - p1) . n changed by at
+    // most the bound below; the 1e-5 m spare covers rounding in d, so a skip never hides a
+    // positive depth (the result is the same as evaluating it).
+    const float sweptB = b ? b->sweptDistance : 0.0f, turnedB = b ? b->sweptAngle : 0.0f;
+    if (c.gap > 0.0f) {
+      float tb = turnedB - c.turnedB;
+      float sa = (a.sweptDistance - c.sweptA) + c.sampleRadius * tb;
+      float sb = sweptB - c.sweptB;
+      if (sa + sb + (c.gap + sa + sb) * tb + 1e-5f < c.gap) continue;
+    }
     glm::vec3 n = b ? b->orientation * c.normal : gn;
     glm::vec3 p1 = a.toWorld(c.sampleLocal) - c.sampleRadius * n;
     glm::vec3 p2 = b ? b->toWorld(c.anchor) : p1 - (glm::dot(gn, p1) - settings_.groundHeight) * gn;
     float d = glm::dot(p2 - p1, n);
+    c.gap = -d;
+    c.sweptA = a.sweptDistance;
+    c.sweptB = sweptB;
+    c.turnedB = turnedB;
     if (!(d > 0.0f)) continue;
     glm::vec3 rA = p1 - a.position, rB = b ? p2 - b->position : glm::vec3(0.0f);
     const glm::mat3& iA = inverseInertia_[c.a];

@@ -84,6 +84,10 @@ struct RigidBody {
   glm::vec3 boxCenter{0.0f};      ///< Shape bounds centre relative to the centre of mass.
   glm::vec3 boxHalfExtent{0.0f};  ///< Half extent of the shape bounds (body axes).
   float boundingRadius = 0.0f;    ///< Radius about the centre of mass holding the solid.
+  /// Solver bookkeeping: a bound on how far any point of the solid has moved since the world
+  /// last detected contacts (lets speculative contacts that cannot have closed be skipped).
+  float sweptDistance = 0.0f;
+  float sweptAngle = 0.0f;  ///< Solver bookkeeping: a bound on its turn since then, rad.
 
   /// True when contacts and gravity move it now (dynamic and awake).
   bool movable() const { return inverseMass > 0.0f && awake; }
