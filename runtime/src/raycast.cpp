@@ -447,23 +447,58 @@ inline bool entryBound(const Primitive& prim, const RayBound& rb, const Prepared
   shift = sb.shift;
   float lo = -sb.half, hi = sb.half;  // relative to shift
   const float localLimit = limit - shift;
-  for (uint32_t i = 0; i < rb.count; ++i) {
-    const glm::vec4& p = rb.planes[i];
-    const float a = p.x * q.x + p.y * q.y + p.z * q.z - p.w;
-    const float b = p.x * r.d.x + p.y * r.d.y + p.z * r.d.z;
-    // |b| tiny: parallel to the plane (the quotient could overflow); inside or out as a says.
-    if (std::abs(b) < 1e-20f) {
-      if (a > 0.0f) return false;
-      continue;
+  // Per plane a = n . q - w (> 0: q outside) and b = n . d; the line leaves the half-space at
+  // -a / b when b > 0 and enters it there when b < 0. |b| tiny: parallel to the plane (the
+  // quotient could overflow), and then inside or out as a says. Without branches: the signs of b
+  // follow no pattern a predictor could learn.
+  if (rb.count > 0) {
+#if defined(__SSE2__)
+    const __m128 qx = _mm_set1_ps(q.x), qy = _mm_set1_ps(q.y), qz = _mm_set1_ps(q.z);
+    const __m128 dx = _mm_set1_ps(r.d.x), dy = _mm_set1_ps(r.d.y), dz = _mm_set1_ps(r.d.z);
+    const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+    const __m128 tiny = _mm_set1_ps(1e-20f), zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+    __m128 vlo = _mm_set1_ps(lo), vhi = _mm_set1_ps(hi), outside = zero;
+    for (uint32_t g = 0; g < rb.count; g += 4) {
+      const __m128 nx = _mm_load_ps(rb.nx + g), ny = _mm_load_ps(rb.ny + g),
+                   nz = _mm_load_ps(rb.nz + g);
+      const __m128 a = _mm_sub_ps(
+          _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, qx), _mm_mul_ps(ny, qy)), _mm_mul_ps(nz, qz)),
+          _mm_load_ps(rb.w + g));
+      const __m128 b =
+          _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, dx), _mm_mul_ps(ny, dy)), _mm_mul_ps(nz, dz));
+      const __m128 parallel = _mm_cmplt_ps(_mm_and_ps(b, absMask), tiny);
+      outside = _mm_or_ps(outside, _mm_and_ps(parallel, _mm_cmpgt_ps(a, zero)));
+      const __m128 safe = _mm_or_ps(_mm_and_ps(parallel, one), _mm_andnot_ps(parallel, b));
+      const __m128 t = _mm_div_ps(_mm_sub_ps(zero, a), safe);
+      const __m128 enters = _mm_andnot_ps(parallel, _mm_cmplt_ps(b, zero));
+      const __m128 leaves = _mm_andnot_ps(parallel, _mm_cmpgt_ps(b, zero));
+      vlo = _mm_max_ps(vlo, _mm_or_ps(_mm_and_ps(enters, t), _mm_andnot_ps(enters, vlo)));
+      vhi = _mm_min_ps(vhi, _mm_or_ps(_mm_and_ps(leaves, t), _mm_andnot_ps(leaves, vhi)));
     }
-    const float t = -a / b;
-    if (b > 0.0f) {
-      hi = std::min(hi, t);
-    } else {
-      lo = std::max(lo, t);
-      if (lo > localLimit) return false;
+    vlo = _mm_max_ps(vlo, _mm_shuffle_ps(vlo, vlo, _MM_SHUFFLE(1, 0, 3, 2)));
+    vlo = _mm_max_ps(vlo, _mm_shuffle_ps(vlo, vlo, _MM_SHUFFLE(2, 3, 0, 1)));
+    vhi = _mm_min_ps(vhi, _mm_shuffle_ps(vhi, vhi, _MM_SHUFFLE(1, 0, 3, 2)));
+    vhi = _mm_min_ps(vhi, _mm_shuffle_ps(vhi, vhi, _MM_SHUFFLE(2, 3, 0, 1)));
+    lo = _mm_cvtss_f32(vlo);
+    hi = _mm_cvtss_f32(vhi);
+    if (_mm_movemask_ps(outside)) return false;
+#else
+    for (uint32_t i = 0; i < rb.count; ++i) {
+      const float a = rb.nx[i] * q.x + rb.ny[i] * q.y + rb.nz[i] * q.z - rb.w[i];
+      const float b = rb.nx[i] * r.d.x + rb.ny[i] * r.d.y + rb.nz[i] * r.d.z;
+      if (std::abs(b) < 1e-20f) {
+        if (a > 0.0f) return false;
+        continue;
+      }
+      const float t = -a / b;
+      if (b > 0.0f)
+        hi = std::min(hi, t);
+      else
+        lo = std::max(lo, t);
     }
+#endif
   }
+  if (lo > localLimit) return false;
   // The half-spaces' offsets are grown, so rounding cannot make a grazing ray miss them; the box
   // entry is compared with the same slack as the tangent-plane cull.
   lo = std::max(lo + shift, tbox);

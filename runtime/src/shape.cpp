@@ -51,13 +51,15 @@ constexpr int kMarchSteps = 256;
 // grow by @p slack (a few ulps of the shape's coordinates) plus a little of the primitive's size.
 RayBound makeRayBound(const Primitive& prim, float slack) {
   RayBound b;
+  for (int i = 0; i < 8; ++i) b.nx[i] = b.ny[i] = b.nz[i] = 0.0f, b.w[i] = 1.0f;
   const glm::vec3 c = prim.boundingSphere.center;
   const float pad = 1e-5f * prim.boundingSphere.radius + slack;
   auto add = [&](glm::vec3 n) {
     float w = -INFINITY;
     for (int i = 0; i < prim.cornerCount; ++i)
       w = std::max(w, glm::dot(n, prim.corners[i].center - c) + prim.corners[i].radius);
-    b.planes[b.count++] = glm::vec4(n, w + pad);
+    b.nx[b.count] = n.x, b.ny[b.count] = n.y, b.nz[b.count] = n.z, b.w[b.count] = w + pad;
+    ++b.count;
   };
   if (prim.kind == PrimitiveKind::RoundCone && prim.cones[0].length > 0.0f) {
     const glm::vec3 u = prim.cones[0].axis, v = prim.cones[0].perp, w = glm::cross(u, v);

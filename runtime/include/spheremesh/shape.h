@@ -9,7 +9,6 @@
 #include <vector>
 
 #include <glm/vec3.hpp>
-#include <glm/vec4.hpp>
 
 #include "spheremesh/bvh.h"
 #include "spheremesh/primitive.h"
@@ -35,11 +34,15 @@ struct PrimitiveSource {
 /// Supporting half-spaces n . (p - c) <= w of one primitive, c its bounding sphere's centre: a
 /// wedge's two tangent planes and three edge planes, a round cone's oriented box. Ray casts clip
 /// against them before the exact closed form: a conservative entry bound much tighter than the
-/// primitive's box or bounding sphere, so fewer exact tests on overlapping primitives.
-struct RayBound {
-  /// xyz: unit outward normal; w: offset from the bounding sphere's centre, grown by a few ulps
-  /// so that rounding never cuts off a grazing hit.
-  glm::vec4 planes[6];
+/// primitive's box or bounding sphere, so fewer exact tests on overlapping primitives. Stored
+/// coordinate by coordinate, so that they are clipped four at a time without branches.
+struct alignas(16) RayBound {
+  float nx[8];  ///< Unit outward normals, x (0 in unused lanes).
+  float ny[8];  ///< Normals, y.
+  float nz[8];  ///< Normals, z.
+  /// Offsets from the bounding sphere's centre, grown by a few ulps so that rounding never cuts
+  /// off a grazing hit (1 in unused lanes: a plane that every point is inside).
+  float w[8];
   uint32_t count = 0;  ///< Planes in use (0 for a sphere: its bounding sphere is exact).
 };
 
