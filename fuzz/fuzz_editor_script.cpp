@@ -2,7 +2,7 @@
 // Any text must parse or throw spheremesh::Error; a script that parses is run on a small document
 // (a built-like sphere-mesh with a target mesh), where each line must apply or throw
 // spheremesh::Error, leave a valid canonical sphere-mesh, and leave undo able to restore the
-// starting state bit for bit. Lines that would touch files (save) or cost unbounded time (assess
+// starting state bit for bit. Lines that would touch files (save, load) or cost unbounded time (assess
 // with a huge count, auto N with a huge N) are dropped before running, not rejected: the parser
 // still sees them.
 #include <cmath>
@@ -64,7 +64,7 @@ bool sameBits(const SphereMesh& a, const SphereMesh& b) {
 
 // False for a line to drop before running (see the file comment).
 bool runnable(const editor::ScriptCommand& c) {
-  if (c.verb == "save") return false;
+  if (c.verb == "save" || c.verb == "load") return false;
   if (c.verb == "assess" || c.verb == "expect") return false;  // sampling: seconds a line
   if (c.verb == "auto" && !c.args.empty() && std::atof(c.args[0].c_str()) > 8) return false;
   if ((c.verb == "undo" || c.verb == "redo") && !c.args.empty() &&

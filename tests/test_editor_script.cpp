@@ -172,6 +172,29 @@ TEST(EditorScript, SaveEveryFormat) {
   }
 }
 
+TEST(EditorScript, LoadReplacesTheMeshAsOneUndoStep) {
+  Document d(small());
+  SphereMesh other;
+  other.spheres = {{{0, 0, 0}, 1.0f}, {{3, 0, 0}, 0.5f}};
+  other.segments = {{0, 1}};
+  const std::string path = tmp("script_load.ply");
+  writeSphereMesh(other, path);
+  const SphereMesh before = d.mesh();
+  run(d, "select 0\nload " + path + "\nexpect spheres 2 segments 1 selected 0\n");
+  EXPECT_EQ(formatSphereMeshText(d.mesh()), formatSphereMeshText(canonicalize(other)));
+  run(d, "undo\n");
+  EXPECT_EQ(formatSphereMeshText(d.mesh()), formatSphereMeshText(before));
+  // A missing or bad file: the line's error names the file, nothing changes.
+  try {
+    run(d, "load " + tmp("no_such_file.sphere-mesh") + "\n");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_file.sphere-mesh"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(":1:"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(formatSphereMeshText(d.mesh()), formatSphereMeshText(before));
+}
+
 TEST(EditorScript, AssessAndExpectWithTarget) {
   Document d(small());
   d.setTarget(std::make_shared<const FitTarget>(box()));

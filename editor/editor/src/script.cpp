@@ -11,6 +11,7 @@
 
 #include "spheremesh/editor/figures.h"
 #include "spheremesh/file_util.h"
+#include "spheremesh/sphere_mesh_io.h"
 
 namespace spheremesh::editor {
 namespace {
@@ -37,7 +38,7 @@ std::optional<uint32_t> toIndex(const std::string& word) {
 
 const char* kVerbs =
     "select, select+, move, moveto, radius, collapse, duplicate, triangle, delete, connect, "
-    "disconnect, auto, undo, redo, save, print, assess, expect";
+    "disconnect, auto, undo, redo, load, save, print, assess, expect";
 
 // Checks the arguments of @p c; throws with the line on the first problem.
 void check(const Script& s, const ScriptCommand& c) {
@@ -79,7 +80,7 @@ void check(const Script& s, const ScriptCommand& c) {
   } else if (v == "undo" || v == "redo") {
     count({0, 1}, "an optional count N");
     if (n == 1 && !toIndex(c.args[0])) fail(s, c, v + ": '" + c.args[0] + "' is not a count");
-  } else if (v == "save") {
+  } else if (v == "save" || v == "load") {
     count({1}, "a PATH");
   } else if (v == "assess") {
     count({0, 1}, "an optional sample count");
@@ -212,6 +213,10 @@ void runScript(Document& doc, const Script& script, const ScriptSettings& settin
         for (uint32_t k = 0; k < times; ++k)
           if (!(v == "undo" ? doc.undo() : doc.redo()))
             fail(script, c, "nothing to " + v + (k ? " after " + std::to_string(k) : ""));
+      } else if (v == "load") {
+        // One undo step, as the window's File > Open; the selection is cleared.
+        doc.replaceMesh(readSphereMesh(c.args[0]), "load " + c.args[0]);
+        if (settings.out) *settings.out << "loaded " << c.args[0] << '\n';
       } else if (v == "save") {
         doc.save(c.args[0]);
         if (settings.out) *settings.out << "saved " << c.args[0] << '\n';

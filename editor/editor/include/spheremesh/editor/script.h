@@ -17,6 +17,7 @@
 ///     connect | disconnect  add / remove the segment (2 selected) or triangle (3 selected)
 ///     auto N                N more automatic SQEM collapses from the current state
 ///     undo [N] | redo [N]   undo / redo N steps (default 1)
+///     load PATH             replace the sphere-mesh by the file's (any format; one undo step)
 ///     save PATH             write the sphere-mesh (format by extension, atomically)
 ///     print                 print the counts (and the selection)
 ///     assess [SAMPLES]      print both Hausdorff distances to the target (default 20000)
