@@ -45,8 +45,8 @@ bool nonNegative(float v) {
 // that neither of its particles has yet.
 ConstraintBatches colour(std::span<const DistanceConstraint> cs, uint32_t particleCount) {
   std::vector<uint32_t> colourOf(cs.size());
-  std::vector<uint64_t> low(particleCount, 0);          // colours 0..63 used, per particle
-  std::vector<std::vector<uint8_t>> high;               // colours 64.. (dense meshes only)
+  std::vector<uint64_t> low(particleCount, 0);  // colours 0..63 used, per particle
+  std::vector<std::vector<uint8_t>> high;       // colours 64.. (dense meshes only)
   uint32_t colours = 0;
   for (size_t k = 0; k < cs.size(); ++k) {
     uint32_t a = cs[k].a, b = cs[k].b;
@@ -97,7 +97,8 @@ ConstraintBatches colour(std::span<const DistanceConstraint> cs, uint32_t partic
 // spare particle to itself: len = 0, skipped. Three versions of the same IEEE operations in the
 // same order (no fused multiply-add, no approximate reciprocal), so all give identical bits and
 // the state hash does not depend on which one the CPU runs.
-[[maybe_unused]] void solveBatchesScalar(glm::vec4* x, const ConstraintBatches& cb, float alphaTilde) {
+[[maybe_unused]] void solveBatchesScalar(glm::vec4* x, const ConstraintBatches& cb,
+                                         float alphaTilde) {
   const uint32_t* A = cb.a.data();
   const uint32_t* B = cb.b.data();
   const float* R = cb.restLength.data();

@@ -480,7 +480,18 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     c.staticFriction = combineFriction(a.staticFriction, b.staticFriction);
     c.dynamicFriction = combineFriction(a.dynamicFriction, b.dynamicFriction);
     c.restitution = std::max(a.restitution, b.restitution);
-    for (const Sphere& s : a.samples) {
+    const uint32_t sampleCount = uint32_t(a.samples.size());
+    for (uint32_t k = 0; k < sampleCount; ++k) {
+      if (k % RigidBody::kSampleGroup == 0) {
+        const Sphere& g = a.sampleGroups[k / RigidBody::kSampleGroup];
+        glm::vec3 off = g.center - bCenterInA;
+        float r = reachB + g.radius;
+        if (glm::dot(off, off) >= r * r) {
+          k += RigidBody::kSampleGroup - 1;  // the whole run is out of reach
+          continue;
+        }
+      }
+      const Sphere& s = a.samples[k];
       glm::vec3 off = s.center - bCenterInA;
       float r = reachB + s.radius;
       if (glm::dot(off, off) >= r * r) continue;

@@ -154,6 +154,16 @@ RigidBody makeRigidBody(const RigidBodyDef& def) {
   b.boxHalfExtent = 0.5f * box.extent();
   for (const Sphere& s : b.samples)
     b.boundingRadius = std::max(b.boundingRadius, glm::length(s.center) + s.radius);
+  for (size_t first = 0; first < b.samples.size(); first += RigidBody::kSampleGroup) {
+    size_t last = std::min(first + RigidBody::kSampleGroup, b.samples.size());
+    Aabb box;
+    for (size_t i = first; i < last; ++i) box.grow(b.samples[i].center);
+    Sphere g{box.center(), 0.0f};
+    for (size_t i = first; i < last; ++i)
+      g.radius =
+          std::max(g.radius, glm::length(b.samples[i].center - g.center) + b.samples[i].radius);
+    b.sampleGroups.push_back(g);
+  }
   return b;
 }
 

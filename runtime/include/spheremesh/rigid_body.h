@@ -81,6 +81,10 @@ struct RigidBody {
   /// a plane), then interpolated spheres sampled along segments and over triangles.
   std::vector<Sphere> samples;
   uint32_t cornerCount = 0;       ///< Leading entries of samples that are mesh spheres.
+  /// Spheres bounding each run of kSampleGroup consecutive samples (same frame as samples), so
+  /// a narrow phase can reject a whole run with one test.
+  std::vector<Sphere> sampleGroups;
+  static constexpr uint32_t kSampleGroup = 8;  ///< Samples per entry of sampleGroups.
   glm::vec3 boxCenter{0.0f};      ///< Shape bounds centre relative to the centre of mass.
   glm::vec3 boxHalfExtent{0.0f};  ///< Half extent of the shape bounds (body axes).
   float boundingRadius = 0.0f;    ///< Radius about the centre of mass holding the solid.
