@@ -33,31 +33,16 @@ struct SphereState {
   double maxRadius = std::numeric_limits<double>::infinity();
   double error = 0.0;  // unregularised quadric error at the current sphere
   Sqem quadric;
-  uint32_t version = 0;
-  bool alive = true;
 };
 
-// A candidate collapse; stale once either sphere's version moved on or it died.
-struct Candidate {
-  double cost;
-  uint32_t i, j;  // i < j
-  uint32_t vi, vj;
-};
-
-// Min-heap order with a total tie-break, so pops never depend on push order.
-struct LaterFirst {
-  bool operator()(const Candidate& x, const Candidate& y) const {
-    if (x.cost != y.cost) return x.cost > y.cost;
-    if (x.i != y.i) return x.i > y.i;
-    if (x.j != y.j) return x.j > y.j;
-    if (x.vi != y.vi) return x.vi > y.vi;
-    return x.vj > y.vj;
-  }
-};
-
+// The spheres under collapse; the queue of candidate pairs (CollapseQueue, shared with the
+// editor) asks evaluate() for their costs.
 class Collapser {
  public:
-  Collapser(const BuildSettings& settings) : settings_(settings) {}
+  Collapser(const BuildSettings& settings, uint32_t n)
+      : settings_(settings),
+        spheres_(n),
+        queue_(n, [this](uint32_t i, uint32_t j) { return evaluate(i, j).error; }) {}
 
   SqemMinimum evaluate(uint32_t i, uint32_t j) const {
     const SphereState& a = spheres_[i];
@@ -78,44 +63,8 @@ class Collapser {
     return sqemMinimize(a.quadric + b.quadric, o);
   }
 
-  void push(uint32_t i, uint32_t j) {
-    if (i > j) std::swap(i, j);
-    heap_.push_back({evaluate(i, j).error, i, j, spheres_[i].version, spheres_[j].version});
-    std::push_heap(heap_.begin(), heap_.end(), LaterFirst{});
-  }
-
-  bool valid(const Candidate& c) const {
-    return spheres_[c.i].alive && spheres_[c.j].alive && spheres_[c.i].version == c.vi &&
-           spheres_[c.j].version == c.vj;
-  }
-
-  // Drops stale entries once they dominate, so the heap stays linear in the live pairs.
-  void compactIfStale() {
-    if (heap_.size() < 4096 || heap_.size() < 2 * sizeAfterCompaction_) return;
-    heap_.erase(
-        std::remove_if(heap_.begin(), heap_.end(), [&](const Candidate& c) { return !valid(c); }),
-        heap_.end());
-    std::make_heap(heap_.begin(), heap_.end(), LaterFirst{});
-    sizeAfterCompaction_ = heap_.size();
-  }
-
-  // Cheapest live candidate, popped; false when none is left.
-  bool popBest(Candidate& out) {
-    while (!heap_.empty()) {
-      std::pop_heap(heap_.begin(), heap_.end(), LaterFirst{});
-      const Candidate c = heap_.back();
-      if (valid(c)) {
-        out = c;
-        return true;
-      }
-      heap_.pop_back();
-    }
-    return false;
-  }
-  void dropPopped() { heap_.pop_back(); }
-
   // Merges sphere j into sphere i (i < j): quadrics add, the sphere becomes the minimiser,
-  // connectivity and candidate lists follow, and the new pairs enter the queue.
+  // connectivity and candidates follow.
   void collapse(uint32_t i, uint32_t j) {
     const SqemMinimum m = evaluate(i, j);
     SphereState& a = spheres_[i];
@@ -125,41 +74,14 @@ class Collapser {
     a.radius = m.radius;
     a.error = m.error;
     a.maxRadius = std::min(a.maxRadius, b.maxRadius);
-    ++a.version;
-    b.alive = false;
     graph_.merge(i, j);
-
-    for (uint32_t k : neighbours_[j]) {
-      if (k == i) continue;
-      std::vector<uint32_t>& list = neighbours_[k];
-      const bool hasI = std::find(list.begin(), list.end(), i) != list.end();
-      auto it = std::find(list.begin(), list.end(), j);
-      if (it == list.end()) continue;
-      if (hasI) {
-        *it = list.back();
-        list.pop_back();
-      } else {
-        *it = i;
-      }
-    }
-    std::vector<uint32_t>& mine = neighbours_[i];
-    mine.insert(mine.end(), neighbours_[j].begin(), neighbours_[j].end());
-    std::sort(mine.begin(), mine.end());
-    mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
-    mine.erase(
-        std::remove_if(mine.begin(), mine.end(), [&](uint32_t k) { return k == i || k == j; }),
-        mine.end());
-    std::vector<uint32_t>().swap(neighbours_[j]);
-    for (uint32_t k : mine) push(i, k);
-    compactIfStale();
+    queue_.merged(i, j);
   }
 
   const BuildSettings& settings_;
   std::vector<SphereState> spheres_;
-  std::vector<std::vector<uint32_t>> neighbours_;
   ElementGraph graph_;
-  std::vector<Candidate> heap_;
-  size_t sizeAfterCompaction_ = 0;
+  CollapseQueue queue_;
 };
 
 // Progress in [0, 1], reported about every 1% and never backwards.
@@ -242,8 +164,7 @@ BuildResult buildSphereMesh(const TriangleMesh& input, const BuildSettings& sett
   for (uint32_t v = 0; v < n; ++v) p[v] = glm::dvec3(mesh.positions[v]);
   const double diag = boundingBoxDiagonal(mesh);
 
-  Collapser c(settings);
-  c.spheres_.resize(n);
+  Collapser c(settings, n);
   std::vector<glm::dvec3> vertexNormal(n, glm::dvec3(0.0));
   double totalArea = 0.0;
   for (const glm::uvec3& t : mesh.triangles) {
@@ -282,49 +203,25 @@ BuildResult buildSphereMesh(const TriangleMesh& input, const BuildSettings& sett
     return tris;
   }());
 
-  c.neighbours_.resize(n);
   std::vector<std::pair<uint32_t, uint32_t>> edges;
   edges.reserve(3 * mesh.triangles.size());
   for (const glm::uvec3& t : mesh.triangles)
     for (int k = 0; k < 3; ++k) edges.push_back(std::minmax(t[k], t[(k + 1) % 3]));
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  for (const auto& [a, b] : edges) {
-    c.neighbours_[a].push_back(b);
-    c.neighbours_[b].push_back(a);
-  }
+  for (const auto& [a, b] : edges) c.queue_.addPartners(a, b);
   if (settings.eps > 0.0) {
     const detail::KdTree tree(p);
     std::vector<uint32_t> near;
     for (uint32_t v = 0; v < n; ++v) {
       near.clear();
       tree.nearest(p[v], settings.eps * diag, settings.maxProximityPartners, v, near);
-      for (uint32_t w : near) {
-        c.neighbours_[v].push_back(w);
-        c.neighbours_[w].push_back(v);
-      }
+      for (uint32_t w : near) c.queue_.addPartners(v, w);
     }
   }
-  size_t pairs = 0;
-  for (uint32_t v = 0; v < n; ++v) {
-    std::vector<uint32_t>& list = c.neighbours_[v];
-    std::sort(list.begin(), list.end());
-    list.erase(std::unique(list.begin(), list.end()), list.end());
-    pairs += list.size();
-  }
-  report.candidatePairs = pairs / 2;
-  report.proximityPairs = report.candidatePairs - edges.size();
   progress.report(0.15);
-
-  c.heap_.reserve(report.candidatePairs + 16);
-  for (uint32_t v = 0; v < n; ++v)
-    for (uint32_t w : c.neighbours_[v])
-      if (w > v) {
-        const SqemMinimum m = c.evaluate(v, w);
-        c.heap_.push_back({m.error, v, w, 0, 0});
-      }
-  std::make_heap(c.heap_.begin(), c.heap_.end(), LaterFirst{});
-  c.sizeAfterCompaction_ = c.heap_.size();
+  report.candidatePairs = c.queue_.start();
+  report.proximityPairs = report.candidatePairs - edges.size();
   report.setupMs = msSince(tSetup);
   progress.report(0.2);
 
@@ -344,17 +241,18 @@ BuildResult buildSphereMesh(const TriangleMesh& input, const BuildSettings& sett
       report.stopReason = StopReason::Cancelled;
       break;
     }
-    Candidate best;
-    if (!c.popBest(best)) {
+    uint32_t bi = 0, bj = 0;
+    double cost = 0.0;
+    if (!c.queue_.peek(bi, bj, cost)) {
       report.stopReason = StopReason::NoCandidates;
       break;
     }
-    if (best.cost > maxCost) {
+    if (cost > maxCost) {
       report.stopReason = StopReason::MaxErrorReached;
       break;
     }
-    c.dropPopped();
-    c.collapse(best.i, best.j);
+    c.queue_.drop();
+    c.collapse(bi, bj);
     --alive;
     ++report.collapses;
     progress.report(0.2 + 0.78 * double(report.collapses) / plannedCollapses);
@@ -363,23 +261,16 @@ BuildResult buildSphereMesh(const TriangleMesh& input, const BuildSettings& sett
 
   // Output (phase 4): live spheres in index order, elements remapped, canonical form.
   const auto tOutput = Clock::now();
-  std::vector<uint32_t> newIndex(n, UINT32_MAX);
-  SphereMesh& out = result.mesh;
-  out.spheres.reserve(alive);
+  std::vector<Sphere> spheres(n);
+  std::vector<char> live(n);
   for (uint32_t v = 0; v < n; ++v) {
     const SphereState& s = c.spheres_[v];
-    if (!s.alive) continue;
-    newIndex[v] = static_cast<uint32_t>(out.spheres.size());
-    out.spheres.push_back({glm::vec3(s.center), static_cast<float>(s.radius)});
-    report.finalError += s.error;
+    spheres[v] = {glm::vec3(s.center), static_cast<float>(s.radius)};
+    live[v] = c.queue_.alive(v);
+    if (live[v]) report.finalError += s.error;
   }
-  SphereMesh raw;
-  raw.spheres = std::move(out.spheres);
-  for (const Segment& s : c.graph_.segments())
-    raw.segments.push_back({newIndex[s.a], newIndex[s.b]});
-  for (const Triangle& t : c.graph_.triangles())
-    raw.triangles.push_back({newIndex[t.a], newIndex[t.b], newIndex[t.c]});
-  out = canonicalize(raw);
+  SphereMesh& out = result.mesh;
+  out = collapsedSphereMesh(spheres, live, c.graph_);
   report.counts = countElements(out);
   const double unit = diag * diag * totalArea;
   report.finalErrorRelative = unit > 0.0 ? report.finalError / unit : 0.0;

@@ -184,4 +184,126 @@ SphereMesh collapseSpheres(const SphereMesh& mesh, uint32_t kept, uint32_t remov
   return canonicalize(out);
 }
 
+// ---- CollapseQueue ----
+
+CollapseQueue::CollapseQueue(uint32_t sphereCount, Cost cost)
+    : cost_(std::move(cost)),
+      partners_(sphereCount),
+      version_(sphereCount, 0),
+      alive_(sphereCount, 1) {}
+
+void CollapseQueue::addPartners(uint32_t a, uint32_t b) {
+  if (a == b) return;
+  partners_[a].push_back(b);
+  partners_[b].push_back(a);
+}
+
+size_t CollapseQueue::start() {
+  size_t pairs = 0;
+  for (std::vector<uint32_t>& list : partners_) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    pairs += list.size();
+  }
+  heap_.reserve(pairs / 2 + 16);
+  for (uint32_t v = 0; v < partners_.size(); ++v)
+    for (uint32_t w : partners_[v])
+      if (w > v) heap_.push_back({cost_(v, w), v, w, version_[v], version_[w]});
+  std::make_heap(heap_.begin(), heap_.end(), LaterFirst{});
+  sizeAfterCompaction_ = heap_.size();
+  return pairs / 2;
+}
+
+bool CollapseQueue::LaterFirst::operator()(const Candidate& x, const Candidate& y) const {
+  if (x.cost != y.cost) return x.cost > y.cost;
+  if (x.i != y.i) return x.i > y.i;
+  if (x.j != y.j) return x.j > y.j;
+  if (x.vi != y.vi) return x.vi > y.vi;
+  return x.vj > y.vj;
+}
+
+void CollapseQueue::push(uint32_t i, uint32_t j) {
+  if (i > j) std::swap(i, j);
+  heap_.push_back({cost_(i, j), i, j, version_[i], version_[j]});
+  std::push_heap(heap_.begin(), heap_.end(), LaterFirst{});
+}
+
+bool CollapseQueue::valid(const Candidate& c) const {
+  return alive_[c.i] && alive_[c.j] && version_[c.i] == c.vi && version_[c.j] == c.vj;
+}
+
+// Drops stale entries once they dominate, so the heap stays linear in the live pairs.
+void CollapseQueue::compactIfStale() {
+  if (heap_.size() < 4096 || heap_.size() < 2 * sizeAfterCompaction_) return;
+  heap_.erase(
+      std::remove_if(heap_.begin(), heap_.end(), [&](const Candidate& c) { return !valid(c); }),
+      heap_.end());
+  std::make_heap(heap_.begin(), heap_.end(), LaterFirst{});
+  sizeAfterCompaction_ = heap_.size();
+}
+
+bool CollapseQueue::peek(uint32_t& i, uint32_t& j, double& cost) {
+  // The popped candidate waits at the back of the vector (outside the heap) until drop().
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), LaterFirst{});
+    const Candidate c = heap_.back();
+    if (valid(c)) {
+      i = c.i, j = c.j, cost = c.cost;
+      std::push_heap(heap_.begin(), heap_.end(), LaterFirst{});
+      return true;
+    }
+    heap_.pop_back();
+  }
+  return false;
+}
+
+void CollapseQueue::drop() {
+  std::pop_heap(heap_.begin(), heap_.end(), LaterFirst{});
+  heap_.pop_back();
+}
+
+void CollapseQueue::merged(uint32_t i, uint32_t j) {
+  ++version_[i];
+  alive_[j] = 0;
+  // Every partner of j now partners i instead (once).
+  for (uint32_t k : partners_[j]) {
+    if (k == i) continue;
+    std::vector<uint32_t>& list = partners_[k];
+    const bool hasI = std::find(list.begin(), list.end(), i) != list.end();
+    auto it = std::find(list.begin(), list.end(), j);
+    if (it == list.end()) continue;
+    if (hasI) {
+      *it = list.back();
+      list.pop_back();
+    } else {
+      *it = i;
+    }
+  }
+  std::vector<uint32_t>& mine = partners_[i];
+  mine.insert(mine.end(), partners_[j].begin(), partners_[j].end());
+  std::sort(mine.begin(), mine.end());
+  mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
+  mine.erase(
+      std::remove_if(mine.begin(), mine.end(), [&](uint32_t k) { return k == i || k == j; }),
+      mine.end());
+  std::vector<uint32_t>().swap(partners_[j]);
+  for (uint32_t k : mine) push(i, k);
+  compactIfStale();
+}
+
+SphereMesh collapsedSphereMesh(const std::vector<Sphere>& spheres, const std::vector<char>& alive,
+                               const ElementGraph& graph) {
+  std::vector<uint32_t> newIndex(spheres.size(), UINT32_MAX);
+  SphereMesh raw;
+  for (uint32_t v = 0; v < spheres.size(); ++v) {
+    if (!alive[v]) continue;
+    newIndex[v] = static_cast<uint32_t>(raw.spheres.size());
+    raw.spheres.push_back(spheres[v]);
+  }
+  for (const Segment& s : graph.segments()) raw.segments.push_back({newIndex[s.a], newIndex[s.b]});
+  for (const Triangle& t : graph.triangles())
+    raw.triangles.push_back({newIndex[t.a], newIndex[t.b], newIndex[t.c]});
+  return canonicalize(raw);
+}
+
 }  // namespace spheremesh

@@ -5,6 +5,7 @@
 /// Used by the automatic builder and shared with the editor.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "spheremesh/sphere_mesh.h"
@@ -49,6 +50,60 @@ class ElementGraph {
   std::vector<std::vector<uint32_t>> segmentsOf_, trianglesOf_;
   size_t liveSegments_ = 0, liveTriangles_ = 0;
 };
+
+/// The queue of the greedy collapse (TGB13 section 3.1), shared by the builder and the editor's
+/// "collapse N more": candidate pairs of live spheres, popped cheapest first with a total
+/// tie-break (so the order never depends on how the pairs were queued), stale once either
+/// sphere changed; each sphere's partner list follows the merges (the merged sphere's partners
+/// are the union of both). The caller owns the spheres' geometry and the cost.
+class CollapseQueue {
+ public:
+  /// Cost of collapsing candidate pair (i, j), i < j, at the spheres' current state.
+  using Cost = std::function<double(uint32_t i, uint32_t j)>;
+  /// A queue over @p sphereCount spheres, all alive, with no partners yet.
+  CollapseQueue(uint32_t sphereCount, Cost cost);
+
+  /// Makes @p a and @p b partners (candidates once start() runs); repeats are harmless.
+  void addPartners(uint32_t a, uint32_t b);
+  /// Drops repeated partners and queues every partner pair at its cost; returns the number of
+  /// distinct pairs.
+  size_t start();
+  /// The cheapest live candidate, left in the queue (see drop()); false when none is left.
+  bool peek(uint32_t& i, uint32_t& j, double& cost);
+  /// Removes the candidate the last successful peek() returned.
+  void drop();
+  /// Records that sphere @p j was merged into @p i (the caller has updated i's geometry): j
+  /// dies, i takes the union of both partner lists, and i's pairs are queued at their new cost.
+  void merged(uint32_t i, uint32_t j);
+  /// True while sphere @p v has not been merged into another.
+  bool alive(uint32_t v) const { return alive_[v] != 0; }
+
+ private:
+  struct Candidate {
+    double cost;
+    uint32_t i, j;  // i < j
+    uint32_t vi, vj;
+  };
+  // Min-heap order with a total tie-break.
+  struct LaterFirst {
+    bool operator()(const Candidate& x, const Candidate& y) const;
+  };
+  void push(uint32_t i, uint32_t j);
+  bool valid(const Candidate& c) const;
+  void compactIfStale();
+
+  Cost cost_;
+  std::vector<std::vector<uint32_t>> partners_;
+  std::vector<uint32_t> version_;
+  std::vector<char> alive_;
+  std::vector<Candidate> heap_;
+  size_t sizeAfterCompaction_ = 0;
+};
+
+/// The sphere-mesh left after collapses: the spheres @p alive says are live (in index order)
+/// with @p graph's elements renumbered to them, in canonical form.
+SphereMesh collapsedSphereMesh(const std::vector<Sphere>& spheres, const std::vector<char>& alive,
+                               const ElementGraph& graph);
 
 /// The editor's collapse: @p mesh with sphere @p removed merged into sphere @p kept, which
 /// becomes @p merged; the removed sphere is dropped (higher indices shift down by one) and the

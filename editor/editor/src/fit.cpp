@@ -139,27 +139,6 @@ SqemMinimum fitGroup(const FitTarget& target, const SphereMesh& mesh,
   return fitSpheres(target, s, q, settings);
 }
 
-namespace {
-
-struct Candidate {
-  double cost;
-  uint32_t i, j;  // i < j
-  uint32_t vi, vj;
-};
-
-// Min-heap order with a total tie-break, so pops never depend on push order (as the builder).
-struct LaterFirst {
-  bool operator()(const Candidate& x, const Candidate& y) const {
-    if (x.cost != y.cost) return x.cost > y.cost;
-    if (x.i != y.i) return x.i > y.i;
-    if (x.j != y.j) return x.j > y.j;
-    if (x.vi != y.vi) return x.vi > y.vi;
-    return x.vj > y.vj;
-  }
-};
-
-}  // namespace
-
 AutoCollapseResult autoCollapse(const FitTarget& target, const SphereMesh& input, size_t count,
                                 const FitSettings& settings) {
   AutoCollapseResult result;
@@ -171,84 +150,40 @@ AutoCollapseResult autoCollapse(const FitTarget& target, const SphereMesh& input
   }
   std::vector<Sphere> spheres = mesh.spheres;
   std::vector<Sqem> quadrics = sphereQuadrics(target, mesh);
-  std::vector<uint32_t> version(n, 0);
-  std::vector<char> alive(n, 1);
   ElementGraph graph(n, mesh.segments, mesh.triangles);
+  auto fit = [&](uint32_t i, uint32_t j) {
+    return fitCollapse(target, spheres[i], quadrics[i], spheres[j], quadrics[j], settings);
+  };
+  // The builder's queue (CollapseQueue), with the editor's fit as the cost.
+  CollapseQueue queue(n, [&](uint32_t i, uint32_t j) { return fit(i, j).error; });
 
   // Candidate partners: element-joined pairs, plus pairs within eps x diagonal.
-  std::vector<std::vector<uint32_t>> partners(n);
-  auto join = [&](uint32_t a, uint32_t b) {
-    partners[a].push_back(b);
-    partners[b].push_back(a);
-  };
-  for (const Segment& s : mesh.segments) join(s.a, s.b);
-  for (const Triangle& t : mesh.triangles) join(t.a, t.b), join(t.b, t.c), join(t.c, t.a);
+  for (const Segment& s : mesh.segments) queue.addPartners(s.a, s.b);
+  for (const Triangle& t : mesh.triangles)
+    queue.addPartners(t.a, t.b), queue.addPartners(t.b, t.c), queue.addPartners(t.c, t.a);
   const double reach = settings.eps * double(target.diagonal());
   if (reach > 0.0)
     for (uint32_t a = 0; a < n; ++a)
       for (uint32_t b = a + 1; b < n; ++b)
         if (glm::length(glm::dvec3(spheres[a].center) - glm::dvec3(spheres[b].center)) < reach)
-          join(a, b);
-  for (std::vector<uint32_t>& list : partners) {
-    std::sort(list.begin(), list.end());
-    list.erase(std::unique(list.begin(), list.end()), list.end());
-  }
+          queue.addPartners(a, b);
+  queue.start();
 
-  std::vector<Candidate> heap;
-  auto push = [&](uint32_t i, uint32_t j) {
-    if (i > j) std::swap(i, j);
-    const SqemMinimum m =
-        fitCollapse(target, spheres[i], quadrics[i], spheres[j], quadrics[j], settings);
-    heap.push_back({m.error, i, j, version[i], version[j]});
-    std::push_heap(heap.begin(), heap.end(), LaterFirst{});
-  };
-  for (uint32_t a = 0; a < n; ++a)
-    for (uint32_t b : partners[a])
-      if (b > a) push(a, b);
-
-  while (result.collapses < count && !heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), LaterFirst{});
-    const Candidate c = heap.back();
-    heap.pop_back();
-    if (!alive[c.i] || !alive[c.j] || version[c.i] != c.vi || version[c.j] != c.vj) continue;
-    const uint32_t i = c.i, j = c.j;
-    const SqemMinimum m =
-        fitCollapse(target, spheres[i], quadrics[i], spheres[j], quadrics[j], settings);
+  uint32_t i = 0, j = 0;
+  double cost = 0.0;
+  while (result.collapses < count && queue.peek(i, j, cost)) {
+    queue.drop();
+    const SqemMinimum m = fit(i, j);
     spheres[i] = {glm::vec3(m.center), static_cast<float>(m.radius)};
     quadrics[i] += quadrics[j];
-    ++version[i];
-    alive[j] = 0;
     graph.merge(i, j);
-    for (uint32_t k : partners[j]) {
-      if (k == i) continue;
-      std::vector<uint32_t>& list = partners[k];
-      std::replace(list.begin(), list.end(), j, i);
-      std::sort(list.begin(), list.end());
-      list.erase(std::unique(list.begin(), list.end()), list.end());
-    }
-    std::vector<uint32_t>& mine = partners[i];
-    mine.insert(mine.end(), partners[j].begin(), partners[j].end());
-    std::sort(mine.begin(), mine.end());
-    mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
-    mine.erase(std::remove_if(mine.begin(), mine.end(),
-                              [&](uint32_t k) { return k == i || k == j || !alive[k]; }),
-               mine.end());
-    std::vector<uint32_t>().swap(partners[j]);
-    for (uint32_t k : mine) push(i, k);
+    queue.merged(i, j);
     ++result.collapses;
   }
 
-  std::vector<uint32_t> newIndex(n, UINT32_MAX);
-  SphereMesh raw;
-  for (uint32_t v = 0; v < n; ++v) {
-    if (!alive[v]) continue;
-    newIndex[v] = static_cast<uint32_t>(raw.spheres.size());
-    raw.spheres.push_back(spheres[v]);
-  }
-  for (const Segment& s : graph.segments()) raw.segments.push_back({newIndex[s.a], newIndex[s.b]});
-  for (const Triangle& t : graph.triangles())
-    raw.triangles.push_back({newIndex[t.a], newIndex[t.b], newIndex[t.c]});
-  result.mesh = canonicalize(raw);
+  std::vector<char> alive(n);
+  for (uint32_t v = 0; v < n; ++v) alive[v] = queue.alive(v);
+  result.mesh = collapsedSphereMesh(spheres, alive, graph);
   return result;
 }
 
