@@ -9,7 +9,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -19,6 +18,7 @@
 #include "spheremesh/editor/script.h"
 #include "spheremesh/error.h"
 #include "spheremesh/sphere_mesh.h"
+#include "spheremesh/sphere_mesh_io.h"
 #include "spheremesh/triangle_mesh.h"
 
 namespace {
@@ -47,19 +47,9 @@ SphereMesh start() {
   return m;
 }
 
+// Bit-for-bit equality: the text format round-trips every float exactly (test_io_text.cpp).
 bool sameBits(const SphereMesh& a, const SphereMesh& b) {
-  if (a.spheres.size() != b.spheres.size() || a.segments.size() != b.segments.size() ||
-      a.triangles.size() != b.triangles.size())
-    return false;
-  for (size_t i = 0; i < a.spheres.size(); ++i)
-    if (std::memcmp(&a.spheres[i], &b.spheres[i], sizeof(Sphere)) != 0) return false;
-  for (size_t i = 0; i < a.segments.size(); ++i)
-    if (a.segments[i].a != b.segments[i].a || a.segments[i].b != b.segments[i].b) return false;
-  for (size_t i = 0; i < a.triangles.size(); ++i)
-    if (a.triangles[i].a != b.triangles[i].a || a.triangles[i].b != b.triangles[i].b ||
-        a.triangles[i].c != b.triangles[i].c)
-      return false;
-  return true;
+  return formatSphereMeshText(a) == formatSphereMeshText(b);
 }
 
 // False for a line to drop before running (see the file comment).
