@@ -137,14 +137,17 @@ bool nearestAmong(const Shape& shape, std::span<const uint32_t> candidates, glm:
   return true;
 }
 
-// nearestWithin() for any shape: a few primitives (a typical body) are searched directly, with
-// their bounding spheres as the bound, which beats a tree traversal; larger shapes use the tree.
-bool nearestSmall(const Shape& shape, glm::vec3 p, float limit, ClosestPoint* out) {
+// nearestWithin() over the primitives @p candidates (ascending) of a shape with at most
+// kSmallShape primitives: searched directly, with their bounding spheres as the bound, which
+// beats a tree traversal.
+constexpr size_t kSmallShape = 8;
+bool nearestSmall(const Shape& shape, const uint32_t* candidates, uint32_t count, glm::vec3 p,
+                  float limit, ClosestPoint* out) {
   const std::vector<Primitive>& prims = shape.primitives();
-  if (prims.size() > 8) return nearestWithin(shape, p, limit, out, nullptr);
   float best = limit;
   uint32_t winner = UINT32_MAX;
-  for (uint32_t i = 0; i < prims.size(); ++i) {
+  for (uint32_t k = 0; k < count; ++k) {
+    const uint32_t i = candidates[k];
     const Sphere& bs = prims[i].boundingSphere;
     float reach = best + bs.radius;
     glm::vec3 q = p - bs.center;
@@ -474,6 +477,22 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     const glm::vec3 bCenterInA = glm::conjugate(a.orientation) * (b.position - a.position);
     const float reachB = b.boundingRadius + margin;
     const Aabb box = shape.bounds();
+    // For a small shape, the primitives that any sample of a can reach at all (a's bounding
+    // sphere, grown by the margin, meets theirs), in index order; none: nothing to sample.
+    const std::vector<Primitive>& prims = shape.primitives();
+    const bool small = prims.size() <= kSmallShape;
+    uint32_t candidates[kSmallShape];
+    uint32_t candidateCount = 0;
+    if (small) {
+      const float reachA = a.boundingRadius + margin;
+      for (uint32_t i = 0; i < prims.size(); ++i) {
+        const Sphere& bs = prims[i].boundingSphere;
+        glm::vec3 q = bs.center - aOriginInB;
+        float r = reachA + bs.radius;
+        if (glm::dot(q, q) < r * r) candidates[candidateCount++] = i;
+      }
+      if (candidateCount == 0) return;
+    }
     RigidContact c;
     c.a = ia;
     c.b = ib;
@@ -501,7 +520,9 @@ void PhysicsWorld::detectBodyContacts(float dt) {
           p.y - limit > box.max.y || p.z + limit < box.min.z || p.z - limit > box.max.z)
         continue;
       ClosestPoint cp;
-      if (!nearestSmall(shape, p, limit, &cp)) continue;
+      if (small ? !nearestSmall(shape, candidates, candidateCount, p, limit, &cp)
+                : !nearestWithin(shape, p, limit, &cp, nullptr))
+        continue;
       c.sampleLocal = s.center;
       c.sampleRadius = s.radius;
       c.anchor = cp.point - b.localCenter;
