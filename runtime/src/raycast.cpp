@@ -15,7 +15,9 @@
 //   three edge cones' boundaries; any piece of an edge cone's boundary that is not the wedge's
 //   lies inside the wedge, so the min and max over the edge cones' crossings and the tangent
 //   triangles' crossings are still the wedge's entry and exit (libigl's SphereMeshWedge casts the
-//   same five pieces).
+//   same five pieces). Where the line crosses a tangent triangle, that crossing is taken as the
+//   entry (against the triangle's normal) or the exit (along it): a convex body's boundary is
+//   crossed once each way, and a first hit can then skip the edge cones.
 //
 // Precision: before solving, the origin moves along the ray to the point nearest the primitive's
 // bounding sphere centre, so the quadratics see coordinates of the primitive's size, not of the
@@ -23,7 +25,11 @@
 //
 // Shapes: the union's first entry is the smallest primitive entry; a primitive whose interval
 // holds t = 0 means the origin is inside, and then the union's exit is found by merging the
-// intervals of every primitive along the ray.
+// intervals of every primitive along the ray. The first entry defers the exact tests: the BVH walk
+// (front to back) gives candidates with a cheap lower bound of their entry (box, bounding sphere
+// and the supporting half-spaces of Shape::rayBounds()); they are tested nearest bound first, and
+// a candidate whose bound is past the best entry found is never tested. On overlapping
+// sphere-meshes that halves the exact tests (benchmarks/collision.md).
 
 #include "spheremesh/raycast.h"
 
