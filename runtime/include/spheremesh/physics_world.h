@@ -9,7 +9,9 @@
 ///
 /// Narrow phase (until a shared contact-manifold API exists): contacts are found once per step
 /// with a speculative margin and re-evaluated in every substep against the tangent plane found
-/// at detection, moving with the body (Müller et al. 2020, section 3.5).
+/// at detection, moving with the body (Müller et al. 2020, section 3.5). A body contact is
+/// skipped in a substep when a bound on both bodies' motion since it was last evaluated shows
+/// its gap cannot have closed (the same result as evaluating it, for less).
 ///  - Body vs ground plane: the body's sphere-mesh spheres. The solid is the union of the convex
 ///    hulls of its corner spheres, so its support point along -n is at a corner sphere: testing
 ///    every corner sphere is exact and gives the whole manifold of a resting face.
@@ -19,7 +21,9 @@
 ///    depth between neighbouring samples (3% of the local radius at the default spacing) in
 ///    edge-on-edge contacts; face contacts are exact.
 ///  - Cloth particle (a sphere of the cloth thickness) vs any body or deforming collider: the
-///    exact Shape::closest() distance and normal.
+///    exact distance and normal of the nearest primitive, searched among candidates gathered once
+///    per step for each run of 8 particles; against the ground and static bodies the contact is
+///    a fixed world plane for the step.
 /// Everything runs on one thread in a fixed order, so equal inputs give bit-identical states.
 
 #include <cstddef>
