@@ -29,7 +29,7 @@ std::vector<std::string> parseAll(ViewOptions& o, std::vector<std::string> args)
 
 }  // namespace
 
-TEST(ViewOptions, ParsesEveryOptionAndLeavesOthers) {
+TEST(ViewerOptions, ParsesEveryOptionAndLeavesOthers) {
   ViewOptions o;
   auto rest = parseAll(o, {"model.ply", "--yaw", "45", "--pitch", "-10", "--zoom", "0.5",
                            "--width", "320", "--height", "200", "--supersample", "2", "--ortho",
@@ -46,7 +46,7 @@ TEST(ViewOptions, ParsesEveryOptionAndLeavesOthers) {
   EXPECT_NO_THROW(checkViewOptions(o));
 }
 
-TEST(ViewOptions, RefusesBadValuesWithTheFlagNamed) {
+TEST(ViewerOptions, RefusesBadValuesWithTheFlagNamed) {
   for (auto args : std::vector<std::vector<std::string>>{{"--width", "12px"},
                                                         {"--width", "8"},
                                                         {"--pitch", "91"},
@@ -63,7 +63,7 @@ TEST(ViewOptions, RefusesBadValuesWithTheFlagNamed) {
   }
 }
 
-TEST(ViewOptions, SupersampleCanBeLeftOutAndScreenshotNeedsHeadless) {
+TEST(ViewerOptions, SupersampleCanBeLeftOutAndScreenshotNeedsHeadless) {
   ViewOptions o;
   o.maxSupersample = 1;  // a program that does not offer it sees it as not its option
   EXPECT_EQ(parseAll(o, {"--supersample", "2"}).front(), "--supersample");
@@ -72,7 +72,7 @@ TEST(ViewOptions, SupersampleCanBeLeftOutAndScreenshotNeedsHeadless) {
   EXPECT_THROW(checkViewOptions(s), OptionError);
 }
 
-TEST(ViewOptions, FrameLooksAlongYawAndPitchAndZooms) {
+TEST(ViewerOptions, FrameLooksAlongYawAndPitchAndZooms) {
   ViewOptions o;
   o.yaw = 90.0f;
   o.pitch = 0.0f;
@@ -87,7 +87,7 @@ TEST(ViewOptions, FrameLooksAlongYawAndPitchAndZooms) {
   EXPECT_NEAR(toEye.x, 1.0f, 1e-5f);
 }
 
-TEST(MeshDistance, IsTheExactUnsignedDistanceToTheSolid) {
+TEST(ViewerMeshDistance, IsTheExactUnsignedDistanceToTheSolid) {
   SphereMesh m;
   m.spheres = {{{0, 0, 0}, 1.0f}, {{4, 0, 0}, 0.5f}};
   m.segments = {{0, 1}};
@@ -108,7 +108,7 @@ TEST(MeshDistance, IsTheExactUnsignedDistanceToTheSolid) {
 }
 
 #else
-TEST(ViewOptions, Skipped) {
+TEST(ViewerOptions, Skipped) {
   GTEST_SKIP() << "viewer core not built (no GUI parts)";
 }
 #endif
