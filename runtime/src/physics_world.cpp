@@ -755,8 +755,9 @@ void PhysicsWorld::integrateBodies(float h) {
     }
     b.position += h * b.linearVelocity;
     glm::vec3 w = b.angularVelocity;
-    b.sweptDistance += h * (norm1(b.linearVelocity) + norm1(w) * b.boundingRadius);
-    b.sweptAngle += h * norm1(w);
+    const float turn = h * glm::length(w);  // once per body: the exact norm is affordable
+    b.sweptDistance += h * glm::length(b.linearVelocity) + turn * b.boundingRadius;
+    b.sweptAngle += turn;
     glm::quat dq(0.0f, w.x, w.y, w.z);
     b.orientation = glm::normalize(b.orientation + (0.5f * h) * (dq * b.orientation));
   }
