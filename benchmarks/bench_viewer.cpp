@@ -384,8 +384,9 @@ int run(const Args& args) {
   // and re-uploads its instances (SphereMeshView::setMesh + update), then the frame is drawn.
   if (args.section == "scenes") return 0;
   std::printf("\n| edit, boundary + mesh | primitives | instances | still frame | edit frame | "
-              "re-sample + upload | of which sampling (CPU) | of which upload (GL) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+              "re-sample + upload | of it, in glFinish | sampling alone (CPU) | upload alone (GL) "
+              "|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const sm::SphereMesh& model : models) {
     vw::SphereMeshView spheres;
     spheres.setMesh(model);
@@ -403,7 +404,7 @@ int run(const Args& args) {
     sm::SphereMesh edited = model;
     const float step = 0.002f * glm::length(bounds.max - bounds.min);
     // Still and edit frames alternate, so both see the same load on a shared machine.
-    std::vector<double> stillMs, editMs, resampleMs;
+    std::vector<double> stillMs, editMs, resampleMs, finishMs;
     const int pairs = framesWithin(args.frames, budgetMs, 2 * firstMs);
     const int warmUp = firstMs < 1000 ? 1 : 0;
     for (int i = 0; i < warmUp + pairs; ++i) {
@@ -415,6 +416,7 @@ int run(const Args& args) {
       t0 = Clock::now();
       spheres.setMesh(edited);
       spheres.update(camera, vp);
+      double cpu = msSince(t0);  // sampling, and the upload as far as the driver does it now
       glFinish();
       double resample = msSince(t0);
       draw();
@@ -423,6 +425,7 @@ int run(const Args& args) {
       stillMs.push_back(still);
       editMs.push_back(edit);
       resampleMs.push_back(resample);
+      finishMs.push_back(resample - cpu);
     }
     // The two halves of a re-sample: the CPU sampling, and the upload of its instances.
     vw::SamplingSettings ss;
@@ -454,10 +457,12 @@ int run(const Args& args) {
       uploadMs.push_back(msSince(t0));
     }
     Stats still = summarize(stillMs), edit = summarize(editMs), resample = summarize(resampleMs);
-    std::printf("| | %zu | %s | %.1f ms | %.1f ms | %.1f ms (%.1f-%.1f), %d | %.1f ms | %.1f ms |\n",
+    std::printf("| | %zu | %s | %.1f ms | %.1f ms | %.1f ms (%.1f-%.1f), %d | %.1f ms | %.1f ms | "
+                "%.1f ms |\n",
                 primitiveCount(model), millions(spheres.instanceCount()).c_str(), still.median,
                 edit.median, resample.median, resample.min, resample.max, resample.frames,
-                summarize(sampleMs).median, summarize(uploadMs).median);
+                summarize(finishMs).median, summarize(sampleMs).median,
+                summarize(uploadMs).median);
     std::fflush(stdout);
   }
   return 0;
