@@ -22,9 +22,11 @@
 #include "spheremesh/error.h"
 #include "spheremesh/triangle_mesh.h"
 #include "spheremesh/viewer/camera_controller.h"
+#include "spheremesh/viewer/headless_frame.h"
 #include "spheremesh/viewer/imgui_layer.h"
 #include "spheremesh/viewer/mesh_renderer.h"
 #include "spheremesh/viewer/sphere_mesh_view.h"
+#include "spheremesh/viewer/view_options.h"
 #include "spheremesh/viewer/window.h"
 
 namespace spheremesh::demo {
@@ -36,11 +38,17 @@ namespace {
 struct Options {
   Scene scene = Scene::Cloth;
   SceneSettings sizes;
-  bool headless = false, quiet = false;
+  bool quiet = false;
   int frames = -1;
-  std::string screenshot, out;
-  int width = 1280, height = 800, supersample = 1;
-  float yaw = 30.0f, pitch = -25.0f, zoom = 0.8f;
+  std::string out;
+  // --yaw --pitch --zoom --width --height --supersample --headless --screenshot; the demos
+  // look from a little higher and closer than the viewer.
+  vw::ViewOptions view = [] {
+    vw::ViewOptions v;
+    v.pitch = -25.0f;
+    v.zoom = 0.8f;
+    return v;
+  }();
 };
 
 const char* usage(Program p) {
@@ -74,7 +82,7 @@ T number(Program p, const std::string& flag, const char* text, T lo, T hi) {
   return v;
 }
 
-Options parse(Program p, int argc, char** argv) {
+Options parse(Program p, int argc, char** argv) try {
   Options o;
   o.scene = p == Program::Cloth ? Scene::Cloth : Scene::Rigid;
   for (int i = 1; i < argc; ++i) {
@@ -86,30 +94,16 @@ Options parse(Program p, int argc, char** argv) {
     if (a == "-h" || a == "--help") {
       std::fputs(usage(p), stdout);
       std::exit(0);
-    } else if (a == "--headless") {
-      o.headless = true;
+    } else if (vw::parseViewOption(o.view, argc, argv, i)) {
+      continue;
     } else if (a == "--quiet") {
       o.quiet = true;
     } else if (a == "--frames") {
       o.frames = number(p, a, value(), 0, 10'000'000);
-    } else if (a == "--screenshot") {
-      o.screenshot = value();
     } else if (a == "--out") {
       o.out = value();
     } else if (a == "--substeps") {
       o.sizes.substeps = number(p, a, value(), 1, 1000);
-    } else if (a == "--width") {
-      o.width = number(p, a, value(), 16, 8192);
-    } else if (a == "--height") {
-      o.height = number(p, a, value(), 16, 8192);
-    } else if (a == "--supersample") {
-      o.supersample = number(p, a, value(), 1, 4);
-    } else if (a == "--yaw") {
-      o.yaw = number(p, a, value(), -3600.0f, 3600.0f);
-    } else if (a == "--pitch") {
-      o.pitch = number(p, a, value(), -90.0f, 90.0f);
-    } else if (a == "--zoom") {
-      o.zoom = number(p, a, value(), 1e-3f, 1e3f);
     } else if (p == Program::Cloth && a == "--scene") {
       std::string v = value();
       if (v == "static")
@@ -126,10 +120,12 @@ Options parse(Program p, int argc, char** argv) {
       usageError(p, "unknown option '" + a + "'");
     }
   }
-  if (o.headless && o.frames < 0) usageError(p, "--headless needs --frames N");
-  if (!o.screenshot.empty() && !o.headless) usageError(p, "--screenshot needs --headless");
-  if (!o.out.empty() && !o.headless) usageError(p, "--out needs --headless");
+  vw::checkViewOptions(o.view);
+  if (o.view.headless && o.frames < 0) usageError(p, "--headless needs --frames N");
+  if (!o.out.empty() && !o.view.headless) usageError(p, "--out needs --headless");
   return o;
+} catch (const vw::OptionError& e) {
+  usageError(p, e.what());
 }
 
 // Everything the viewer draws: the bodies' and colliders' spheres in world space, the cloth as
@@ -201,11 +197,7 @@ struct Drawing {
   }
 
   void frameCamera(const Options& o, float aspect) {
-    camera.orientation = glm::angleAxis(glm::radians(o.yaw), glm::vec3(0, 1, 0)) *
-                         glm::angleAxis(glm::radians(o.pitch), glm::vec3(1, 0, 0));
-    Bounds b{{-1.4f, 0.0f, -1.4f}, {1.4f, 1.5f, 1.4f}};
-    camera.fit(b, aspect);
-    camera.distance *= o.zoom;
+    o.view.frame(camera, Bounds{{-1.4f, 0.0f, -1.4f}, {1.4f, 1.5f, 1.4f}}, aspect);
   }
 };
 
@@ -252,34 +244,25 @@ int runHeadless(const Options& o, PhysicsWorld& world) {
     writeState(o.out, world);
     std::printf("state written to %s\n", o.out.c_str());
   }
-  if (!o.screenshot.empty()) {
-    vw::WindowSettings ws;
-    ws.width = 64;
-    ws.height = 64;
-    ws.visible = false;
-    ws.samples = 0;
-    ws.title = "spheremesh demo (headless)";
-    vw::GlWindow window(ws);
-    int ss = o.supersample;
-    vw::OffscreenTarget target(o.width * ss, o.height * ss);
+  if (!o.view.screenshot.empty()) {
+    vw::HeadlessFrame frame(o.view, "spheremesh demo (headless)");
     Drawing d;
-    d.frameCamera(o, target.size().aspect());
-    d.scenery.style.pixelTolerance = d.bodies.style.pixelTolerance = 0.5f * ss;
+    d.frameCamera(o, frame.size().aspect());
+    d.scenery.style.pixelTolerance = d.bodies.style.pixelTolerance = frame.pixelTolerance();
     d.sync(world);
-    target.bind();
-    d.draw(target.size());
-    std::vector<uint8_t> rgba = vw::downsample(target.readColor(), o.width * ss, o.height * ss, ss);
-    vw::writePng(o.screenshot, o.width, o.height, rgba);
-    std::printf("%s: %dx%d on %s\n", o.screenshot.c_str(), o.width, o.height,
-                window.renderer().c_str());
+    frame.bind();
+    d.draw(frame.size());
+    frame.writeScreenshot();
+    std::printf("%s: %dx%d on %s\n", o.view.screenshot.c_str(), o.view.width, o.view.height,
+                frame.window().renderer().c_str());
   }
   return 0;
 }
 
 int runWindow(const Options& o, Program p, PhysicsWorld& world) {
   vw::WindowSettings ws;
-  ws.width = o.width;
-  ws.height = o.height;
+  ws.width = o.view.width;
+  ws.height = o.view.height;
   ws.title = p == Program::Cloth ? "spheremesh-cloth" : "spheremesh-rigid";
   vw::GlWindow window(ws);
   vw::CameraController controller;
@@ -345,7 +328,7 @@ int runDemo(Program p, int argc, char** argv) {
   try {
     PhysicsWorld world(worldSettings(o.sizes));
     buildScene(world, o.scene, o.sizes);
-    return o.headless ? runHeadless(o, world) : runWindow(o, p, world);
+    return o.view.headless ? runHeadless(o, world) : runWindow(o, p, world);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", p == Program::Cloth ? "spheremesh-cloth" : "spheremesh-rigid",
                  e.what());

@@ -37,6 +37,8 @@
 #include "spheremesh/viewer/picking.h"
 #include "spheremesh/viewer/sphere_mesh_view.h"
 #include "spheremesh/viewer/sphere_renderer.h"
+#include "spheremesh/viewer/headless_frame.h"
+#include "spheremesh/viewer/view_options.h"
 #include "spheremesh/viewer/window.h"
 
 namespace sm = spheremesh;
@@ -72,11 +74,17 @@ const char* kUsage =
     "        Ctrl+S save, Ctrl+A select all, F fit, O ortho, H help, Esc cancel/deselect\n";
 
 struct Options {
-  std::string model, mesh, script, output, screenshot;
-  bool headless = false, assess = false, recover = false, discard = false, autosave = true;
+  std::string model, mesh, script, output;
+  bool assess = false, recover = false, discard = false, autosave = true;
   bool ortho = false, colorDistance = false, hideTarget = false, panel = true, help = false;
-  float blend = 0.0f, opacity = 0.35f, yaw = 30.0f, pitch = -20.0f, zoom = 1.0f;
-  int width = 1280, height = 800;
+  float blend = 0.0f, opacity = 0.35f;
+  // --yaw --pitch --zoom --width --height --headless --screenshot; no --supersample, which
+  // would shrink the panel drawn at window scale.
+  vw::ViewOptions view = [] {
+    vw::ViewOptions v;
+    v.maxSupersample = 1;
+    return v;
+  }();
   size_t samples = 20000;
   std::vector<uint32_t> select;
 };
@@ -96,7 +104,7 @@ T number(const std::string& flag, const std::string& s, T lo, T hi) {
   return v;
 }
 
-Options parse(int argc, char** argv) {
+Options parse(int argc, char** argv) try {
   Options o;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -107,16 +115,14 @@ Options parse(int argc, char** argv) {
     if (a == "-h" || a == "--help") {
       std::fputs(kUsage, stdout);
       std::exit(0);
+    } else if (vw::parseViewOption(o.view, argc, argv, i)) {
+      continue;
     } else if (a == "--mesh") {
       o.mesh = value();
     } else if (a == "--script") {
       o.script = value();
     } else if (a == "--output" || a == "-o") {
       o.output = value();
-    } else if (a == "--screenshot") {
-      o.screenshot = value();
-    } else if (a == "--headless") {
-      o.headless = true;
     } else if (a == "--assess") {
       o.assess = true;
     } else if (a == "--recover") {
@@ -139,16 +145,6 @@ Options parse(int argc, char** argv) {
       o.blend = number(a, value(), 0.0f, 1.0f);
     } else if (a == "--opacity") {
       o.opacity = number(a, value(), 0.0f, 1.0f);
-    } else if (a == "--yaw") {
-      o.yaw = number(a, value(), -3600.0f, 3600.0f);
-    } else if (a == "--pitch") {
-      o.pitch = number(a, value(), -90.0f, 90.0f);
-    } else if (a == "--zoom") {
-      o.zoom = number(a, value(), 1e-3f, 1e3f);
-    } else if (a == "--width") {
-      o.width = number(a, value(), 16, 8192);
-    } else if (a == "--height") {
-      o.height = number(a, value(), 16, 8192);
     } else if (a == "--samples") {
       o.samples = number<size_t>(a, value(), 100, 10'000'000);
     } else if (a == "--select") {
@@ -167,9 +163,11 @@ Options parse(int argc, char** argv) {
     }
   }
   if (o.model.empty()) usageError("no MODEL given");
-  if (!o.screenshot.empty() && !o.headless) usageError("--screenshot needs --headless");
+  vw::checkViewOptions(o.view);
   if (o.recover && o.discard) usageError("--recover and --discard-autosave exclude each other");
   return o;
+} catch (const vw::OptionError& e) {
+  usageError(e.what());
 }
 
 // ----------------------------------------------------------------------------------------------
@@ -611,11 +609,10 @@ void setupView(Editor& e, const Options& o, const vw::Viewport& viewport) {
   e.colorDistance = o.colorDistance && e.target;
   e.showPanel = o.panel;
   e.showHelp = o.help;
-  e.camera.orientation = glm::angleAxis(glm::radians(o.yaw), glm::vec3(0, 1, 0)) *
-                         glm::angleAxis(glm::radians(o.pitch), glm::vec3(1, 0, 0));
+  e.camera.orientation = o.view.orientation();
   e.camera.orthographic = o.ortho;
   fit(e, viewport);
-  e.camera.distance *= o.zoom;
+  e.camera.distance *= o.view.zoom;
 }
 
 void printFigures(const Editor& e) {
@@ -628,43 +625,35 @@ void printFigures(const Editor& e) {
 }
 
 int runHeadless(Editor& e, const Options& o) {
-  if (o.screenshot.empty()) {
+  if (o.view.screenshot.empty()) {
     if (o.assess) printFigures(e);
     return 0;
   }
-  vw::WindowSettings ws;
-  ws.width = o.width;
-  ws.height = o.height;
-  ws.visible = false;
-  ws.samples = 0;
-  ws.title = "spheremesh-edit (headless)";
-  vw::GlWindow window(ws);
-  vw::OffscreenTarget target(o.width, o.height);
-  setupView(e, o, target.size());
+  vw::HeadlessFrame frame(o.view, "spheremesh-edit (headless)");
+  setupView(e, o, frame.size());
   e.status = statusLine(e, false, false, false);
-  vw::ImGuiLayer gui(window);
+  vw::ImGuiLayer gui(frame.window());
   // ImGui lays auto-sized windows out over a couple of frames: draw a few, keep the last.
-  for (int frame = 0; frame < 3; ++frame) {
+  for (int i = 0; i < 3; ++i) {
     sync(e);
-    target.bind();
-    draw(e, target.size());
+    frame.bind();
+    draw(e, frame.size());
     gui.beginFrame();
-    if (e.showPanel) panel(e, target.size());
+    if (e.showPanel) panel(e, frame.size());
     if (e.showHelp) helpOverlay(e);
     gui.endFrame();
   }
-  std::vector<uint8_t> rgba = target.readColor();
-  vw::writePng(o.screenshot, o.width, o.height, rgba);
-  std::printf("%s: %dx%d on %s\n", o.screenshot.c_str(), o.width, o.height,
-              window.renderer().c_str());
+  frame.writeScreenshot();
+  std::printf("%s: %dx%d on %s\n", o.view.screenshot.c_str(), o.view.width, o.view.height,
+              frame.window().renderer().c_str());
   if (o.assess) printFigures(e);
   return 0;
 }
 
 int runWindow(Editor& e, const Options& o) {
   vw::WindowSettings ws;
-  ws.width = o.width;
-  ws.height = o.height;
+  ws.width = o.view.width;
+  ws.height = o.view.height;
   ws.title = "spheremesh-edit: " + o.model;
   vw::GlWindow window(ws);
   setupView(e, o, window.framebufferSize());
@@ -850,7 +839,7 @@ int main(int argc, char** argv) {
       e.doc.replaceMesh(recovery->mesh, "recover");
       std::fprintf(stderr, "spheremesh-edit: recovered %s\n", recovery->path.c_str());
     } else if (recovery) {
-      if (o.headless || !o.script.empty())
+      if (o.view.headless || !o.script.empty())
         std::fprintf(stderr,
                      "spheremesh-edit: note: %s holds unsaved edits of an earlier session "
                      "(--recover loads them, --discard-autosave deletes them)\n",
@@ -873,8 +862,8 @@ int main(int argc, char** argv) {
       e.doc.save(o.output);
       std::printf("wrote %s\n", o.output.c_str());
     }
-    if (o.headless) {
-      if (e.target && (o.assess || !o.screenshot.empty()))
+    if (o.view.headless) {
+      if (e.target && (o.assess || !o.view.screenshot.empty()))
         e.figures =
             ed::measure(*e.target, e.doc.mesh(), o.samples, o.colorDistance, e.doc.revision());
       return runHeadless(e, o);
