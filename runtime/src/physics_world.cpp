@@ -103,6 +103,21 @@ bool nearestWithin(const Shape& shape, glm::vec3 p, float limit, ClosestPoint* o
   return true;
 }
 
+// Tests primitive @p i against the best so far, unless its bounding sphere already shows it
+// cannot win (signedDistance >= |p - c| - r).
+inline void considerCandidate(const std::vector<Primitive>& prims, uint32_t i, glm::vec3 p,
+                              float& best, uint32_t& winner) {
+  const Sphere& bs = prims[i].boundingSphere;
+  const float reach = best + bs.radius;
+  const glm::vec3 q = p - bs.center;
+  if (reach <= 0.0f || glm::dot(q, q) >= reach * reach) return;
+  const float d = signedDistance(prims[i], p);
+  if (d < best) {
+    best = d;
+    winner = i;
+  }
+}
+
 // nearestWithin() over a candidate list (every primitive whose box comes within the limit of
 // @p p, gathered once for a chunk of neighbouring particles) instead of a traversal per point;
 // bounding spheres skip candidates that cannot beat the best so far.
@@ -118,19 +133,8 @@ bool nearestAmong(const Shape& shape, std::span<const uint32_t> candidates, glm:
       winner = hint;
     }
   }
-  for (uint32_t i : candidates) {
-    if (i == hint) continue;
-    // signedDistance >= |p - c| - r: skip when that is already >= best.
-    const Sphere& bs = prims[i].boundingSphere;
-    float reach = best + bs.radius;
-    glm::vec3 q = p - bs.center;
-    if (reach <= 0.0f || glm::dot(q, q) >= reach * reach) continue;
-    float d = signedDistance(prims[i], p);
-    if (d < best) {
-      best = d;
-      winner = i;
-    }
-  }
+  for (uint32_t i : candidates)
+    if (i != hint) considerCandidate(prims, i, p, best, winner);
   if (winner == UINT32_MAX) return false;
   *out = closest(prims[winner], p);
   if (primitive) *primitive = winner;
@@ -146,18 +150,7 @@ bool nearestSmall(const Shape& shape, const uint32_t* candidates, uint32_t count
   const std::vector<Primitive>& prims = shape.primitives();
   float best = limit;
   uint32_t winner = UINT32_MAX;
-  for (uint32_t k = 0; k < count; ++k) {
-    const uint32_t i = candidates[k];
-    const Sphere& bs = prims[i].boundingSphere;
-    float reach = best + bs.radius;
-    glm::vec3 q = p - bs.center;
-    if (reach <= 0.0f || glm::dot(q, q) >= reach * reach) continue;
-    float d = signedDistance(prims[i], p);
-    if (d < best) {
-      best = d;
-      winner = i;
-    }
-  }
+  for (uint32_t k = 0; k < count; ++k) considerCandidate(prims, candidates[k], p, best, winner);
   if (winner == UINT32_MAX) return false;
   *out = closest(prims[winner], p);
   return true;
