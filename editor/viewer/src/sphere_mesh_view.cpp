@@ -31,11 +31,51 @@ float SphereMeshView::thinRadius() const {
   return 0.004f * glm::length(b.max - b.min);
 }
 
+std::vector<uint8_t> SphereMeshView::trianglesWithFaces(float low, float high,
+                                                       float blend) const {
+  const float thin = thinRadius();
+  std::vector<uint8_t> flags(mesh_.triangles.size(), 0);
+  std::vector<glm::vec3> p, n;
+  auto at = [&](const Sphere& s, float b) { return Sphere{s.center, s.radius + (thin - s.radius) * b}; };
+  for (size_t i = 0; i < mesh_.triangles.size(); ++i) {
+    const Triangle& t = mesh_.triangles[i];
+    const Sphere &a = mesh_.spheres[t.a], &b = mesh_.spheres[t.b], &c = mesh_.spheres[t.c];
+    bool all = true;
+    for (float x : {low, high, blend}) {
+      p.clear(), n.clear();
+      all = all && wedgeFaces(at(a, x), at(b, x), at(c, x), p, n);
+    }
+    flags[i] = all ? 1 : 0;
+  }
+  return flags;
+}
+
+bool SphereMeshView::rebuildFaces() {
+  const float thin = thinRadius(), blend = style.blend;
+  std::vector<glm::vec3> positions, normals;
+  auto at = [&](const Sphere& s) { return Sphere{s.center, s.radius + (thin - s.radius) * blend}; };
+  for (size_t i = 0; i < facesDrawn_.size(); ++i) {
+    if (!facesDrawn_[i]) continue;
+    const Triangle& t = mesh_.triangles[i];
+    if (!wedgeFaces(at(mesh_.spheres[t.a]), at(mesh_.spheres[t.b]), at(mesh_.spheres[t.c]),
+                    positions, normals))
+      return false;
+  }
+  faces_.upload(positions, normals);
+  facesBlend_ = blend;
+  return true;
+}
+
 bool SphereMeshView::update(const Camera& camera, const Viewport& viewport) {
   if (mesh_.empty()) {
     if (renderer_.instanceCount() != 0) renderer_.upload(std::span<const SphereInstance>());
+    if (faces_.triangleCount() != 0) faces_.upload({}, {});
+    facesDrawn_.clear();
     return false;
   }
+  // The faces follow the blend on every change (a few triangles each); should a face vanish
+  // inside the sampled range, re-sample so the sampling covers that interior.
+  if (!dirty_ && style.blend != facesBlend_ && !rebuildFaces()) dirty_ = true;
   Bounds b = solidBounds(mesh_);
   float scale = std::max(glm::length(glm::vec3(style.model[0])), 1e-30f);
   glm::vec3 center = glm::vec3(style.model * glm::vec4(0.5f * (b.min + b.max), 1.0f));
@@ -58,8 +98,11 @@ bool SphereMeshView::update(const Camera& camera, const Viewport& viewport) {
   s.blendHigh = std::min(1.0f, style.blend + kBlendSlack);
   s.maxInstances = style.maxInstances;
   s.colors = style.colors;
+  facesDrawn_ = trianglesWithFaces(s.blendLow, s.blendHigh, style.blend);
+  s.facesDrawn = facesDrawn_;
   std::vector<SphereInstance> instances = sampleSphereMesh(mesh_, s);
   renderer_.upload(instances);
+  rebuildFaces();  // cannot fail: every flagged wedge has faces at this blend
   sampledTolerance_ = effectiveTolerance(mesh_, s);
   requestedTolerance_ = tol;
   sampledLow_ = s.blendLow;
@@ -79,6 +122,7 @@ void SphereMeshView::draw(const Frame& frame) const {
   s.model = style.model;
   s.highlight = style.highlight;
   renderer_.draw(frame, s);
+  faces_.draw(frame, style.model, style.colors.triangle);
 }
 
 }  // namespace spheremesh::viewer

@@ -1,9 +1,13 @@
 #include "spheremesh/viewer/sampling.h"
 
 #include <algorithm>
+#include <array>
+#include <optional>
 #include <cmath>
 
 #include <glm/geometric.hpp>
+
+#include "spheremesh/primitive.h"
 
 namespace spheremesh::viewer {
 
@@ -46,10 +50,22 @@ size_t triangleSubdivisions(const SphereMesh& m, const Triangle& t, const Sampli
   return subdivisions(edge, std::sqrt(3.0) * coveringRadius(r, tolerance, s.maxNormalAngle));
 }
 
+bool facesDrawn(const SamplingSettings& s, size_t triangle) {
+  return triangle < s.facesDrawn.size() && s.facesDrawn[triangle] != 0;
+}
+
+// The three sides of a triangle whose faces are drawn, as segments.
+std::array<Segment, 3> sides(const Triangle& t) { return {{{t.a, t.b}, {t.b, t.c}, {t.c, t.a}}}; }
+
 size_t countFor(const SphereMesh& m, const SamplingSettings& s, float tolerance) {
   size_t count = m.spheres.size();
   for (const Segment& e : m.segments) count += segmentSubdivisions(m, e, s, tolerance) - 1;
-  for (const Triangle& t : m.triangles) {
+  for (size_t i = 0; i < m.triangles.size(); ++i) {
+    const Triangle& t = m.triangles[i];
+    if (facesDrawn(s, i)) {
+      for (const Segment& e : sides(t)) count += segmentSubdivisions(m, e, s, tolerance) - 1;
+      continue;
+    }
     size_t n = triangleSubdivisions(m, t, s, tolerance);
     count += (n + 1) * (n + 2) / 2 - 3;
   }
@@ -91,16 +107,22 @@ std::vector<SphereInstance> sampleSphereMesh(const SphereMesh& mesh,
   out.reserve(countFor(mesh, settings, tol));
   for (const Sphere& s : mesh.spheres)
     out.push_back({s.center, s.radius, settings.colors.sphere, 0.0f});
-  for (const Segment& e : mesh.segments) {
+  auto sampleSegment = [&](const Segment& e, const glm::vec4& color) {
     const Sphere &a = mesh.spheres[e.a], &b = mesh.spheres[e.b];
     size_t n = segmentSubdivisions(mesh, e, settings, tol);
     for (size_t i = 1; i < n; ++i) {
       float t = float(i) / float(n);
       out.push_back({a.center + t * (b.center - a.center), a.radius + t * (b.radius - a.radius),
-                     settings.colors.segment, 1.0f});
+                     color, 1.0f});
     }
-  }
-  for (const Triangle& tri : mesh.triangles) {
+  };
+  for (const Segment& e : mesh.segments) sampleSegment(e, settings.colors.segment);
+  for (size_t ti = 0; ti < mesh.triangles.size(); ++ti) {
+    const Triangle& tri = mesh.triangles[ti];
+    if (facesDrawn(settings, ti)) {
+      for (const Segment& e : sides(tri)) sampleSegment(e, settings.colors.triangle);
+      continue;
+    }
     const Sphere &a = mesh.spheres[tri.a], &b = mesh.spheres[tri.b], &c = mesh.spheres[tri.c];
     size_t n = triangleSubdivisions(mesh, tri, settings, tol);
     float inv = 1.0f / float(n);
@@ -116,6 +138,29 @@ std::vector<SphereInstance> sampleSphereMesh(const SphereMesh& mesh,
     }
   }
   return out;
+}
+
+bool wedgeFaces(const Sphere& a, const Sphere& b, const Sphere& c,
+                std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals) {
+  const std::optional<TangentTriangles> t = tangentTriangles(makeWedge(a, b, c));
+  if (!t) return false;
+  const glm::vec3 middle = (a.center + b.center + c.center) / 3.0f;
+  for (const std::array<glm::vec3, 3>& face : {t->plus, t->minus}) {
+    glm::vec3 n = glm::cross(face[1] - face[0], face[2] - face[0]);
+    const float len = glm::length(n);
+    if (!(len > 0.0f)) {
+      n = glm::vec3(0.0f, 0.0f, 1.0f);  // a sliver: lit two-sided, either normal will do
+    } else {
+      n /= len;
+      // Outward: away from the centres' triangle, which lies inside the wedge.
+      if (glm::dot(n, (face[0] + face[1] + face[2]) / 3.0f - middle) < 0.0f) n = -n;
+    }
+    for (const glm::vec3& p : face) {
+      positions.push_back(p);
+      normals.push_back(n);
+    }
+  }
+  return true;
 }
 
 }  // namespace spheremesh::viewer

@@ -6,6 +6,7 @@
 /// camera), and so no gap shows at that zoom.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include <glm/vec4.hpp>
@@ -44,7 +45,18 @@ struct SamplingSettings {
   /// sampling, gaps may show) until they fit. 0 means no limit.
   size_t maxInstances = 3'000'000;
   SamplingColors colors;  ///< Colours per kind.
+  /// Per triangle of the mesh (empty: none): 1 where the caller draws the wedge's two flat
+  /// faces as geometry (wedgeFaces()), so only the triangle's three sides are sampled (1D)
+  /// instead of its whole barycentric grid (2D): the faces cover the interior exactly.
+  std::vector<uint8_t> facesDrawn;
 };
+
+/// The two flat faces (tangent triangles) of the wedge swept over @p a, @p b, @p c, appended to
+/// @p out as six positions with a unit outward normal each (plus face, then minus face); false,
+/// and nothing appended, when the wedge has no such faces (one sphere holds the plane of the
+/// others, or the centres are collinear).
+bool wedgeFaces(const Sphere& a, const Sphere& b, const Sphere& c,
+                std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals);
 
 /// Largest covering radius (distance from any point of an element's centre set to its nearest
 /// sample) for spheres of radius @p radius: the valleys between neighbours stay no deeper than

@@ -4,12 +4,15 @@
 /// the current zoom (re-sampled when the pixel size or the blend range moves enough), with the
 /// boundary/structure blend of the seed paper's Figure 4.
 
+#include <cstdint>
+#include <vector>
 #include <cstddef>
 
 #include "spheremesh/sphere_mesh.h"
 #include "spheremesh/viewer/camera.h"
 #include "spheremesh/viewer/sampling.h"
 #include "spheremesh/viewer/sphere_renderer.h"
+#include "spheremesh/viewer/wedge_face_renderer.h"
 
 namespace spheremesh::viewer {
 
@@ -45,14 +48,25 @@ class SphereMeshView {
   float thinRadius() const;
   /// Instances drawn.
   size_t instanceCount() const { return renderer_.instanceCount(); }
+  /// Flat wedge-face triangles drawn (two per triangle element whose wedge has them).
+  size_t faceTriangleCount() const { return faces_.triangleCount(); }
   /// The tolerance of the current sampling, world units (after the instance budget).
   float tolerance() const { return sampledTolerance_; }
 
   SphereMeshViewStyle style;  ///< How it is drawn.
 
  private:
+  // The triangles whose wedge has flat faces at both ends of the blend range and at @p blend.
+  std::vector<uint8_t> trianglesWithFaces(float low, float high, float blend) const;
+  // Rebuilds the wedge faces of the flagged triangles at the current blend; false when one of
+  // them has none there (the sampling must then cover its interior).
+  bool rebuildFaces();
+
   SphereMesh mesh_;
   SphereRenderer renderer_;
+  WedgeFaceRenderer faces_;
+  std::vector<uint8_t> facesDrawn_;
+  float facesBlend_ = -1.0f;
   bool dirty_ = true;
   float sampledTolerance_ = 0.0f, requestedTolerance_ = 0.0f;
   float sampledLow_ = 0.0f, sampledHigh_ = 0.0f, sampledThin_ = -1.0f;
