@@ -5,9 +5,11 @@
 #if __has_include(<spheremesh/viewer/sampling.h>)
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
+#include "spheremesh/primitive.h"
 #include "spheremesh/viewer/sampling.h"
 
 using namespace spheremesh;
@@ -128,6 +130,49 @@ TEST(ViewerSampling, DegenerateElementsSampleFinitely) {
   EXPECT_GE(v.size(), 3u);
   for (const SphereInstance& i : v)
     EXPECT_TRUE(std::isfinite(i.center.x) && std::isfinite(i.radius));
+}
+TEST(ViewerSampling, WedgeFacesLieOnTheWedgeBoundaryFacingOut) {
+  const Sphere a{{0, 0, 0}, 0.3f}, b{{2, 0, 0}, 0.2f}, c{{0.5f, 1.5f, 0.2f}, 0.25f};
+  std::vector<glm::vec3> p, n;
+  ASSERT_TRUE(wedgeFaces(a, b, c, p, n));
+  ASSERT_EQ(p.size(), 6u);
+  const Primitive wedge = makeWedge(a, b, c);
+  for (size_t i = 0; i < 6; ++i) {
+    EXPECT_NEAR(signedDistance(wedge, p[i]), 0.0f, 1e-5f);  // on the boundary
+    EXPECT_NEAR(glm::length(n[i]), 1.0f, 1e-5f);
+    // Outward: a step along the normal leaves the solid, a step against it enters.
+    EXPECT_GT(signedDistance(wedge, p[i] + 0.01f * n[i]), 0.0f);
+    EXPECT_LT(signedDistance(wedge, (p[i] + p[i - i % 3] + p[i - i % 3 + 1] + p[i - i % 3 + 2]) /
+                                        4.0f - 0.01f * n[i]),
+              0.0f);
+  }
+  // No faces where one sphere holds the others' plane: a big sphere swallowing two small ones.
+  p.clear(), n.clear();
+  EXPECT_FALSE(wedgeFaces({{0, 0, 0}, 2.0f}, {{0.5f, 0, 0}, 0.1f}, {{0, 0.5f, 0}, 0.1f}, p, n));
+  EXPECT_TRUE(p.empty());
+}
+
+TEST(ViewerSampling, TrianglesWithDrawnFacesSampleOnlyTheirSides) {
+  SphereMesh m;
+  m.spheres = {{{0, 0, 0}, 0.3f}, {{2, 0, 0}, 0.2f}, {{0.5f, 1.5f, 0}, 0.25f}};
+  m.triangles = {{0, 1, 2}};
+  SamplingSettings s;
+  s.tolerance = 0.005f;
+  const size_t full = countSamples(m, s);
+  s.facesDrawn = {1};
+  const std::vector<SphereInstance> v = sampleSphereMesh(m, s);
+  EXPECT_EQ(v.size(), countSamples(m, s));
+  EXPECT_LT(v.size() * 5, full);  // 1D instead of 2D
+  // Every sample lies on one of the three sides (brute force over the sides).
+  for (size_t i = 3; i < v.size(); ++i) {
+    float best = INFINITY;
+    for (auto [x, y] : {std::pair{0, 1}, std::pair{1, 2}, std::pair{2, 0}}) {
+      const glm::vec3 p0 = m.spheres[x].center, d = m.spheres[y].center - p0;
+      const float t = std::clamp(glm::dot(v[i].center - p0, d) / glm::dot(d, d), 0.0f, 1.0f);
+      best = std::min(best, glm::length(v[i].center - (p0 + t * d)));
+    }
+    EXPECT_LT(best, 1e-5f) << "sample " << i << " is inside the triangle";
+  }
 }
 #else
 TEST(ViewerSampling, Skipped) {
