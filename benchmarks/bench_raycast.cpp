@@ -249,7 +249,8 @@ void BM_Raycast_BulletTriangleMesh_Camel(benchmark::State& state) {
   const Fixture& f = *camel().proxy;  // the same rays (aimed at the proxy's box)
   static fixtures::BulletTriangleMesh tri(camel().mesh);
   BulletCaster caster(tri.shape.get());
-  state.counters["hit_fraction"] = timeCasts(state, f, [&](const Ray& r) { return caster.cast(r); });
+  state.counters["hit_fraction"] =
+      timeCasts(state, f, [&](const Ray& r) { return caster.cast(r); });
   state.counters["triangles"] = double(camel().mesh.triangles.size());
 }
 BENCHMARK(BM_Raycast_BulletTriangleMesh_Camel);

@@ -11,10 +11,11 @@
 // re-upload, draw), which is what the editor does on every frame of a drag.
 //
 // Per scene it prints the median (and min, max) over N frames (fewer when N would take over
-// --budget seconds, at least one) of clear + draw + glFinish at the given size, and what one frame makes the GL do, counted by the driver
-// (ARB_pipeline_statistics_query: vertex and fragment shader invocations; occlusion query:
-// fragments that passed the depth test). The "GPU estimate" column turns those counts into
-// time with the assumptions stated at kGpuOpsPerSecond below; it is not a measurement.
+// --budget seconds, at least one) of clear + draw + glFinish at the given size, and what one frame
+// makes the GL do, counted by the driver (ARB_pipeline_statistics_query: vertex and fragment shader
+// invocations; occlusion query: fragments that passed the depth test). The "GPU estimate" column
+// turns those counts into time with the assumptions stated at kGpuOpsPerSecond below; it is not a
+// measurement.
 //
 // Not Google Benchmark: a frame's time only means something with glFinish around it, and one
 // frame of the big scenes takes up to a minute under software GL, so a bounded count of frames
@@ -223,7 +224,7 @@ sm::SphereMesh buildWithPrimitives(const sm::TriangleMesh& mesh, size_t target) 
 
 struct Args {
   int frames = 15, width = 1280, height = 720;
-  double budgetS = 20;  // per scene, see framesWithin()
+  double budgetS = 20;          // per scene, see framesWithin()
   std::string section = "all";  // all, scenes (the first table) or edit (the second)
   std::string mesh;
 };
@@ -251,9 +252,10 @@ Args parse(int argc, char** argv) {
     } else if (f == "--mesh")
       a.mesh = value();
     else
-      throw vw::OptionError("unknown option '" + f +
-                            "' (bench_viewer [--frames N] [--budget S] [--section all|scenes|edit] [--width W] "
-                            "[--height H] [--mesh FILE])");
+      throw vw::OptionError(
+          "unknown option '" + f +
+          "' (bench_viewer [--frames N] [--budget S] [--section all|scenes|edit] [--width W] "
+          "[--height H] [--mesh FILE])");
   }
   return a;
 }
@@ -295,9 +297,10 @@ int run(const Args& args) {
   const vw::Viewport vp = target.size();
   const bool statistics = hasExtension("GL_ARB_pipeline_statistics_query");
 
-  std::printf("# bench_viewer: %dx%d offscreen, median of up to %d frames (clear + draw + "
-              "glFinish), fewer where they would take over %g s\n",
-              vp.width, vp.height, args.frames, args.budgetS);
+  std::printf(
+      "# bench_viewer: %dx%d offscreen, median of up to %d frames (clear + draw + "
+      "glFinish), fewer where they would take over %g s\n",
+      vp.width, vp.height, args.frames, args.budgetS);
   std::printf("# GL: %s; mesh %s (%zu triangles)%s\n", window->renderer().c_str(),
               camelPath.c_str(), camel.triangles.size(),
               statistics ? "" : "; no ARB_pipeline_statistics_query: invocations not counted");
@@ -317,8 +320,9 @@ int run(const Args& args) {
   view.frame(camera, bounds, vp.aspect());
 
   if (args.section != "edit") {
-    std::printf("\n| scene | primitives | instances | frame, Mesa: median (min-max), frames | "
-                "vertex invocations | fragment invocations | fragments passed | GPU estimate |\n");
+    std::printf(
+        "\n| scene | primitives | instances | frame, Mesa: median (min-max), frames | "
+        "vertex invocations | fragment invocations | fragments passed | GPU estimate |\n");
     std::printf("|---|---|---|---|---|---|---|---|\n");
   }
 
@@ -345,11 +349,11 @@ int run(const Args& args) {
         Work w = countWork(statistics, frame);
         glFinish();
         double firstMs = msSince(t0);
-        Stats t = timeFrames(framesWithin(args.frames, budgetMs, firstMs),
-                             firstMs < 1000 ? 2 : 0, frame);
-        printRow(std::string(blend == 0.0f ? "boundary" : "structure") +
-                     (withMesh ? " + mesh" : ""),
-                 prims, spheres.instanceCount(), t, w);
+        Stats t =
+            timeFrames(framesWithin(args.frames, budgetMs, firstMs), firstMs < 1000 ? 2 : 0, frame);
+        printRow(
+            std::string(blend == 0.0f ? "boundary" : "structure") + (withMesh ? " + mesh" : ""),
+            prims, spheres.instanceCount(), t, w);
       }
     }
   }
@@ -375,17 +379,18 @@ int run(const Args& args) {
     Work w = countWork(statistics, frame);
     glFinish();
     double firstMs = msSince(t0);
-    Stats t = timeFrames(framesWithin(args.frames, budgetMs, firstMs), firstMs < 1000 ? 2 : 0,
-                         frame);
+    Stats t =
+        timeFrames(framesWithin(args.frames, budgetMs, firstMs), firstMs < 1000 ? 2 : 0, frame);
     printRow("point cloud (splats)", 0, positions.size(), t, w);
   }
 
   // The editor's drag: every frame one sphere moves, the view re-samples the whole sphere-mesh
   // and re-uploads its instances (SphereMeshView::setMesh + update), then the frame is drawn.
   if (args.section == "scenes") return 0;
-  std::printf("\n| edit, boundary + mesh | primitives | instances | still frame | edit frame | "
-              "re-sample + upload | of it, in glFinish | sampling alone (CPU) | upload alone (GL) "
-              "|\n");
+  std::printf(
+      "\n| edit, boundary + mesh | primitives | instances | still frame | edit frame | "
+      "re-sample + upload | of it, in glFinish | sampling alone (CPU) | upload alone (GL) "
+      "|\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const sm::SphereMesh& model : models) {
     vw::SphereMeshView spheres;
@@ -457,12 +462,12 @@ int run(const Args& args) {
       uploadMs.push_back(msSince(t0));
     }
     Stats still = summarize(stillMs), edit = summarize(editMs), resample = summarize(resampleMs);
-    std::printf("| | %zu | %s | %.1f ms | %.1f ms | %.1f ms (%.1f-%.1f), %d | %.1f ms | %.1f ms | "
-                "%.1f ms |\n",
-                primitiveCount(model), millions(spheres.instanceCount()).c_str(), still.median,
-                edit.median, resample.median, resample.min, resample.max, resample.frames,
-                summarize(finishMs).median, summarize(sampleMs).median,
-                summarize(uploadMs).median);
+    std::printf(
+        "| | %zu | %s | %.1f ms | %.1f ms | %.1f ms (%.1f-%.1f), %d | %.1f ms | %.1f ms | "
+        "%.1f ms |\n",
+        primitiveCount(model), millions(spheres.instanceCount()).c_str(), still.median, edit.median,
+        resample.median, resample.min, resample.max, resample.frames, summarize(finishMs).median,
+        summarize(sampleMs).median, summarize(uploadMs).median);
     std::fflush(stdout);
   }
   return 0;

@@ -32,12 +32,12 @@
 #include "spheremesh/mesh_input.h"
 #include "spheremesh/sphere_mesh_io.h"
 #include "spheremesh/viewer/camera_controller.h"
+#include "spheremesh/viewer/headless_frame.h"
 #include "spheremesh/viewer/imgui_layer.h"
 #include "spheremesh/viewer/mesh_renderer.h"
 #include "spheremesh/viewer/picking.h"
 #include "spheremesh/viewer/sphere_mesh_view.h"
 #include "spheremesh/viewer/sphere_renderer.h"
-#include "spheremesh/viewer/headless_frame.h"
 #include "spheremesh/viewer/view_options.h"
 #include "spheremesh/viewer/window.h"
 

@@ -63,7 +63,8 @@ struct Options {
   bool ortho = false, colorDistance = false, hideModel = false;
   float blend = 0.0f, opacity = 0.35f;
   float thin = 0.0f, splat = 0.0f;
-  vw::ViewOptions view;  // --yaw --pitch --zoom --width --height --supersample --headless --screenshot
+  vw::ViewOptions
+      view;  // --yaw --pitch --zoom --width --height --supersample --headless --screenshot
   std::optional<glm::vec2> pick;
 };
 

@@ -2,9 +2,9 @@
 // Any text must parse or throw spheremesh::Error; a script that parses is run on a small document
 // (a built-like sphere-mesh with a target mesh), where each line must apply or throw
 // spheremesh::Error, leave a valid canonical sphere-mesh, and leave undo able to restore the
-// starting state bit for bit. Lines that would touch files (save, load) or cost unbounded time (assess
-// with a huge count, auto N with a huge N) are dropped before running, not rejected: the parser
-// still sees them.
+// starting state bit for bit. Lines that would touch files (save, load) or cost unbounded time
+// (assess with a huge count, auto N with a huge N) are dropped before running, not rejected: the
+// parser still sees them.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -69,8 +69,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size > 4096) return 0;  // a script is a few dozen lines; long inputs only cost time
   editor::Script script;
   try {
-    script = editor::parseScript(std::string_view(reinterpret_cast<const char*>(data), size),
-                                 "fuzz");
+    script =
+        editor::parseScript(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz");
   } catch (const Error&) {
     return 0;
   }

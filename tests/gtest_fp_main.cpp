@@ -18,10 +18,17 @@ namespace {
 void onFpTrap(int, siginfo_t* info, void*) {
   const char* what = "floating-point exception";
   switch (info->si_code) {
-    case FPE_FLTINV: what = "invalid operation (a NaN was computed)"; break;
-    case FPE_FLTDIV: what = "division by zero"; break;
-    case FPE_FLTOVF: what = "overflow (an infinity was computed)"; break;
-    default: break;
+    case FPE_FLTINV:
+      what = "invalid operation (a NaN was computed)";
+      break;
+    case FPE_FLTDIV:
+      what = "division by zero";
+      break;
+    case FPE_FLTOVF:
+      what = "overflow (an infinity was computed)";
+      break;
+    default:
+      break;
   }
   const testing::TestInfo* test = testing::UnitTest::GetInstance()->current_test_info();
   std::fprintf(stderr, "\nFP trap: %s at %p in test %s.%s\n", what, info->si_addr,

@@ -393,4 +393,3 @@ TEST(EditorDocument, SaveEveryFormatRoundTrips) {
   }
   EXPECT_THROW(d.save(dir + "/editor_save.txt"), Error);
 }
-

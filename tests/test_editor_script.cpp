@@ -5,12 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <thread>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "spheremesh/assessment.h"
 #include "spheremesh/editor/autosave.h"
@@ -189,7 +189,8 @@ TEST(EditorScript, LoadReplacesTheMeshAsOneUndoStep) {
     run(d, "load " + tmp("no_such_file.sphere-mesh") + "\n");
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("no_such_file.sphere-mesh"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no_such_file.sphere-mesh"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find(":1:"), std::string::npos) << e.what();
   }
   EXPECT_EQ(formatSphereMeshText(d.mesh()), formatSphereMeshText(before));
@@ -314,4 +315,3 @@ TEST(EditorFigures, ABurstOfEditsCancelsStaleRunsAndEndsOnTheNewest) {
   EXPECT_EQ(f->a2b, measure(*target, m, 200000).a2b);
   EXPECT_GE(live.cancelledRuns(), 1u);
 }
-

@@ -13,8 +13,8 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
-#include "random_sphere_meshes.h"
 #include "fp_traps.h"
+#include "random_sphere_meshes.h"
 #include "spheremesh/raycast.h"
 #include "spheremesh/shape.h"
 
@@ -386,8 +386,10 @@ TEST(RaycastShape, OneElementShapeMatchesItsPrimitiveOnGrazingRays) {
   for (int e = 0; e < 60; ++e) {
     SphereMesh m;
     for (int i = 0; i < 3; ++i) m.spheres.push_back({{u(rng), u(rng), u(rng)}, r(rng)});
-    if (e % 3 == 0) m.segments = {{0, 1}};
-    else m.triangles = {{0, 1, 2}};
+    if (e % 3 == 0)
+      m.segments = {{0, 1}};
+    else
+      m.triangles = {{0, 1, 2}};
     if (e % 3 == 0) m.spheres.pop_back();
     const Shape shape(m);
     ASSERT_EQ(shape.primitives().size(), 1u);

@@ -69,7 +69,9 @@ struct OracleSphere {
   double r;
 };
 
-OracleSphere oracleSphere(const Sphere& s) { return {dvec3(s.center), double(s.radius)}; }
+OracleSphere oracleSphere(const Sphere& s) {
+  return {dvec3(s.center), double(s.radius)};
+}
 
 // Signed-distance bound of the union from the definition: exact outside the solid (and its sign
 // is right everywhere).
@@ -178,7 +180,7 @@ std::vector<Named> models() {
   collinear.triangles = {{0, 1, 2}};
   out.push_back({"nearly collinear triangle", collinear});
   SphereMesh swallowed;  // a sphere inside a segment, and a triangle with two equal corners
-  swallowed.spheres = {{{0, 0, 0}, 0.5f},  {{1, 0, 0}, 0.5f}, {{0.5f, 0, 0}, 0.1f},
+  swallowed.spheres = {{{0, 0, 0}, 0.5f}, {{1, 0, 0}, 0.5f}, {{0.5f, 0, 0}, 0.1f},
                        {{0, 1, 0}, 0.3f}, {{0, 1, 0}, 0.3f}, {{0.5f, 1.5f, 0}, 0.2f}};
   swallowed.segments = {{0, 1}};
   swallowed.triangles = {{3, 4, 5}};
@@ -224,9 +226,9 @@ TEST(ScaleStress, SignedDistanceAndClosestPointAgreeWithOracleAtEveryScale) {
           const double exact = oracleDistance(unit, back);
           const float d = shape.signedDistance(p);
           const ShapeClosest c = shape.closest(p);
-          SCOPED_TRACE(testing::Message() << model.name << ", scale " << pl.scale << ", offset "
-                                          << pl.offsetFactor << "x, grid " << grid << ", point "
-                                          << i);
+          SCOPED_TRACE(testing::Message()
+                       << model.name << ", scale " << pl.scale << ", offset " << pl.offsetFactor
+                       << "x, grid " << grid << ", point " << i);
           ASSERT_TRUE(std::isfinite(d) && std::isfinite(c.distance));
           ASSERT_TRUE(std::isfinite(c.point.x + c.point.y + c.point.z));
           EXPECT_NEAR(glm::length(c.normal), 1.0f, 1e-4f);

@@ -12,11 +12,11 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include "fp_traps.h"
 #include "random_sphere_meshes.h"
 #include "spheremesh/bvh.h"
 #include "spheremesh/error.h"
 #include "spheremesh/shape.h"
-#include "fp_traps.h"
 
 namespace spheremesh {
 namespace {

@@ -30,7 +30,9 @@ int soakSteps() {
   return 100000;
 }
 
-bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(glm::vec3 v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 // Scene sizes: small enough that 100k steps take seconds, big enough to keep contacts busy.
 sm::demo::SceneSettings soakScene() {
@@ -52,8 +54,8 @@ bool stateIsSane(const sm::PhysicsWorld& world, uint64_t step) {
     }
     if (b.type == sm::RigidBodyType::Dynamic &&
         (b.position.y < -0.5f || glm::length(b.position) > 50.0f)) {
-      ADD_FAILURE() << "body " << i << " left the scene at step " << step << ": ("
-                    << b.position.x << ", " << b.position.y << ", " << b.position.z << ")";
+      ADD_FAILURE() << "body " << i << " left the scene at step " << step << ": (" << b.position.x
+                    << ", " << b.position.y << ", " << b.position.z << ")";
       return false;
     }
   }
@@ -111,12 +113,16 @@ void soak(sm::demo::Scene scene, double energyCap) {
   EXPECT_EQ(hashAfter(scene, 2000), hashAfter(scene, 2000)) << "not deterministic";
 }
 
-TEST(Soak, ClothOnTheDomeStaysFiniteWithEnergyBounded) { soak(sm::demo::Scene::Cloth, 0.01); }
+TEST(Soak, ClothOnTheDomeStaysFiniteWithEnergyBounded) {
+  soak(sm::demo::Scene::Cloth, 0.01);
+}
 
 TEST(Soak, ClothOnTheAnimatedColliderStaysFiniteWithEnergyBounded) {
   soak(sm::demo::Scene::AnimatedCloth, -4.0);
 }
 
-TEST(Soak, RigidPileStaysFiniteWithEnergyBounded) { soak(sm::demo::Scene::Rigid, 0.01); }
+TEST(Soak, RigidPileStaysFiniteWithEnergyBounded) {
+  soak(sm::demo::Scene::Rigid, 0.01);
+}
 
 }  // namespace

@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
-#include "spheremesh/sampling.h"
 #include "fp_traps.h"
+#include "spheremesh/sampling.h"
 
 namespace spheremesh {
 namespace {

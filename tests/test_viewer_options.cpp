@@ -31,9 +31,9 @@ std::vector<std::string> parseAll(ViewOptions& o, std::vector<std::string> args)
 
 TEST(ViewerOptions, ParsesEveryOptionAndLeavesOthers) {
   ViewOptions o;
-  auto rest = parseAll(o, {"model.ply", "--yaw", "45", "--pitch", "-10", "--zoom", "0.5",
-                           "--width", "320", "--height", "200", "--supersample", "2", "--ortho",
-                           "--headless", "--screenshot", "out.png"});
+  auto rest = parseAll(o, {"model.ply", "--yaw", "45", "--pitch", "-10", "--zoom", "0.5", "--width",
+                           "320", "--height", "200", "--supersample", "2", "--ortho", "--headless",
+                           "--screenshot", "out.png"});
   EXPECT_EQ(rest, (std::vector<std::string>{"model.ply", "--ortho"}));
   EXPECT_FLOAT_EQ(o.yaw, 45.0f);
   EXPECT_FLOAT_EQ(o.pitch, -10.0f);
@@ -48,11 +48,11 @@ TEST(ViewerOptions, ParsesEveryOptionAndLeavesOthers) {
 
 TEST(ViewerOptions, RefusesBadValuesWithTheFlagNamed) {
   for (auto args : std::vector<std::vector<std::string>>{{"--width", "12px"},
-                                                        {"--width", "8"},
-                                                        {"--pitch", "91"},
-                                                        {"--zoom", "nan"},
-                                                        {"--supersample", "5"},
-                                                        {"--yaw"}}) {
+                                                         {"--width", "8"},
+                                                         {"--pitch", "91"},
+                                                         {"--zoom", "nan"},
+                                                         {"--supersample", "5"},
+                                                         {"--yaw"}}) {
     ViewOptions o;
     try {
       parseAll(o, args);

@@ -142,9 +142,10 @@ TEST(ViewerSampling, WedgeFacesLieOnTheWedgeBoundaryFacingOut) {
     EXPECT_NEAR(glm::length(n[i]), 1.0f, 1e-5f);
     // Outward: a step along the normal leaves the solid, a step against it enters.
     EXPECT_GT(signedDistance(wedge, p[i] + 0.01f * n[i]), 0.0f);
-    EXPECT_LT(signedDistance(wedge, (p[i] + p[i - i % 3] + p[i - i % 3 + 1] + p[i - i % 3 + 2]) /
-                                        4.0f - 0.01f * n[i]),
-              0.0f);
+    EXPECT_LT(
+        signedDistance(wedge, (p[i] + p[i - i % 3] + p[i - i % 3 + 1] + p[i - i % 3 + 2]) / 4.0f -
+                                  0.01f * n[i]),
+        0.0f);
   }
   // No faces where one sphere holds the others' plane: a big sphere swallowing two small ones.
   p.clear(), n.clear();

@@ -283,9 +283,8 @@ void CollapseQueue::merged(uint32_t i, uint32_t j) {
   mine.insert(mine.end(), partners_[j].begin(), partners_[j].end());
   std::sort(mine.begin(), mine.end());
   mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
-  mine.erase(
-      std::remove_if(mine.begin(), mine.end(), [&](uint32_t k) { return k == i || k == j; }),
-      mine.end());
+  mine.erase(std::remove_if(mine.begin(), mine.end(), [&](uint32_t k) { return k == i || k == j; }),
+             mine.end());
   std::vector<uint32_t>().swap(partners_[j]);
   for (uint32_t k : mine) push(i, k);
   compactIfStale();

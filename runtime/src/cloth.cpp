@@ -200,11 +200,11 @@ SM_AVX void solveBatchesAvx(glm::vec4* x, const ConstraintBatches& cb, float alp
     __m256 len = _mm256_sqrt_ps(_mm256_add_ps(
         _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy)), _mm256_mul_ps(dz, dz)));
     __m256 wSum = _mm256_add_ps(_mm256_add_ps(aw, bw), alpha);
-    __m256 valid = _mm256_and_ps(_mm256_cmp_ps(wSum, zero, _CMP_GT_OS),
-                                 _mm256_cmp_ps(len, tiny, _CMP_GE_OS));
+    __m256 valid =
+        _mm256_and_ps(_mm256_cmp_ps(wSum, zero, _CMP_GT_OS), _mm256_cmp_ps(len, tiny, _CMP_GE_OS));
     __m256 denom = _mm256_blendv_ps(one, _mm256_mul_ps(wSum, len), valid);
-    __m256 f = _mm256_and_ps(_mm256_div_ps(_mm256_sub_ps(_mm256_loadu_ps(R + k), len), denom),
-                             valid);
+    __m256 f =
+        _mm256_and_ps(_mm256_div_ps(_mm256_sub_ps(_mm256_loadu_ps(R + k), len), denom), valid);
     __m256 fa = _mm256_mul_ps(aw, f), fb = _mm256_mul_ps(bw, f);
     ax = _mm256_add_ps(ax, _mm256_mul_ps(fa, dx));
     ay = _mm256_add_ps(ay, _mm256_mul_ps(fa, dy));

@@ -663,8 +663,8 @@ void PhysicsWorld::detectParticleContacts(float dt) {
         ParticleHint& hint = hints[i];
         if (settings_.groundPlane &&
             glm::dot(settings_.groundNormal, x) - settings_.groundHeight < reach)
-          planeContacts_.push_back({ci, i, settings_.groundNormal, settings_.groundHeight,
-                                    groundStatic, groundDynamic});
+          planeContacts_.push_back(
+              {ci, i, settings_.groundNormal, settings_.groundHeight, groundStatic, groundDynamic});
         ParticleContact c;
         c.cloth = ci;
         c.particle = i;
@@ -686,8 +686,7 @@ void PhysicsWorld::detectParticleContacts(float dt) {
           float mud = combineFriction(cloth.dynamicFriction, b.dynamicFriction);
           if (b.type == RigidBodyType::Static) {
             glm::vec3 n = b.orientation * cp.normal;
-            planeContacts_.push_back(
-                {ci, i, n, glm::dot(n, b.shapeToWorld(cp.point)), mus, mud});
+            planeContacts_.push_back({ci, i, n, glm::dot(n, b.shapeToWorld(cp.point)), mus, mud});
             continue;
           }
           c.kind = ParticleContact::Kind::Body;

@@ -346,8 +346,8 @@ inline float slab(const Aabb& b, const PreparedRay& r, float tmax) {
   // The three axes at once: min and max of the two crossings per axis give the near and far
   // ones whatever the direction's signs (the same values as the sign-selected scalar form).
   // Lane 3 holds no axis: it is set to the segment [0, tmax], which the reduction then applies.
-  const __m128 lo = _mm_loadu_ps(f);                       // min.x min.y min.z max.x
-  const __m128 hi = _mm_shuffle_ps(_mm_loadu_ps(f + 2),    // min.z max.x max.y max.z
+  const __m128 lo = _mm_loadu_ps(f);                     // min.x min.y min.z max.x
+  const __m128 hi = _mm_shuffle_ps(_mm_loadu_ps(f + 2),  // min.z max.x max.y max.z
                                    _mm_loadu_ps(f + 2), _MM_SHUFFLE(0, 3, 2, 1));
   const __m128 t0 = _mm_mul_ps(_mm_sub_ps(lo, r.o4), r.inv4);
   const __m128 t1 = _mm_mul_ps(_mm_sub_ps(hi, r.o4), r.inv4);
@@ -532,7 +532,7 @@ struct FirstEntry {
   uint32_t winner = kNoPrimitive;
   uint8_t piece = 0;
   bool inside = false;
-  int head = 0, count = 0;       // pending[head, count) is waiting, sorted by (bound, item)
+  int head = 0, count = 0;      // pending[head, count) is waiting, sorted by (bound, item)
   Candidate pending[kPending];  // left uninitialised: only [head, count) is read
 
   FirstEntry(const std::vector<Primitive>& p, const PreparedRay& ray)

@@ -43,7 +43,8 @@ struct InstancedQuad {
 // Creates the VAO both instanced renderers need: the unit quad at location 0 (per vertex) and
 // a fresh instance buffer whose @p stride-byte records feed @p attributes (per instance). One
 // helper, so the two renderers cannot drift apart in how the quad is fed.
-InstancedQuad makeInstancedQuad(GLsizei stride, std::initializer_list<InstanceAttribute> attributes);
+InstancedQuad makeInstancedQuad(GLsizei stride,
+                                std::initializer_list<InstanceAttribute> attributes);
 // Frees the objects of makeInstancedQuad() (the context must be current).
 void deleteInstancedQuad(InstancedQuad& q);
 // Draws the quad @p count times as a triangle strip.

@@ -31,12 +31,13 @@ float SphereMeshView::thinRadius() const {
   return 0.004f * glm::length(b.max - b.min);
 }
 
-std::vector<uint8_t> SphereMeshView::trianglesWithFaces(float low, float high,
-                                                       float blend) const {
+std::vector<uint8_t> SphereMeshView::trianglesWithFaces(float low, float high, float blend) const {
   const float thin = thinRadius();
   std::vector<uint8_t> flags(mesh_.triangles.size(), 0);
   std::vector<glm::vec3> p, n;
-  auto at = [&](const Sphere& s, float b) { return Sphere{s.center, s.radius + (thin - s.radius) * b}; };
+  auto at = [&](const Sphere& s, float b) {
+    return Sphere{s.center, s.radius + (thin - s.radius) * b};
+  };
   for (size_t i = 0; i < mesh_.triangles.size(); ++i) {
     const Triangle& t = mesh_.triangles[i];
     const Sphere &a = mesh_.spheres[t.a], &b = mesh_.spheres[t.b], &c = mesh_.spheres[t.c];

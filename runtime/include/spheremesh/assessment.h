@@ -10,8 +10,8 @@
 /// that holds it deepest). dA -> M: area-uniform samples of the boundary (sampleBoundary()),
 /// each at its exact distance to the nearest triangle (TriangleMeshDistance).
 
-#include <atomic>
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <vector>

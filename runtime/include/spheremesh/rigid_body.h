@@ -80,7 +80,7 @@ struct RigidBody {
   /// sphere-mesh (cornerCount of them; they hold every extreme point, so they are exact against
   /// a plane), then interpolated spheres sampled along segments and over triangles.
   std::vector<Sphere> samples;
-  uint32_t cornerCount = 0;       ///< Leading entries of samples that are mesh spheres.
+  uint32_t cornerCount = 0;  ///< Leading entries of samples that are mesh spheres.
   /// Spheres bounding each run of kSampleGroup consecutive samples (same frame as samples), so
   /// a narrow phase can reject a whole run with one test.
   std::vector<Sphere> sampleGroups;

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <array>
-#include <optional>
 #include <cmath>
+#include <optional>
 
 #include <glm/geometric.hpp>
 
@@ -55,7 +55,9 @@ bool facesDrawn(const SamplingSettings& s, size_t triangle) {
 }
 
 // The three sides of a triangle whose faces are drawn, as segments.
-std::array<Segment, 3> sides(const Triangle& t) { return {{{t.a, t.b}, {t.b, t.c}, {t.c, t.a}}}; }
+std::array<Segment, 3> sides(const Triangle& t) {
+  return {{{t.a, t.b}, {t.b, t.c}, {t.c, t.a}}};
+}
 
 size_t countFor(const SphereMesh& m, const SamplingSettings& s, float tolerance) {
   size_t count = m.spheres.size();

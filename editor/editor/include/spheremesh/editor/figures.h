@@ -4,8 +4,8 @@
 /// the exact assessment (assessment.h) with fewer samples, computed on a background thread
 /// after each edit so the interaction never waits for them.
 
-#include <chrono>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>

@@ -4,9 +4,9 @@
 /// the current zoom (re-sampled when the pixel size or the blend range moves enough), with the
 /// boundary/structure blend of the seed paper's Figure 4.
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
-#include <cstddef>
 
 #include "spheremesh/sphere_mesh.h"
 #include "spheremesh/viewer/camera.h"

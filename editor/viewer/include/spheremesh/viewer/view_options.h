@@ -42,14 +42,14 @@ T parseNumber(const std::string& flag, std::string_view text, T lo, T hi) {
 /// The shared options; set the defaults a program wants before parsing (the demos look from
 /// a little higher and closer than the viewer).
 struct ViewOptions {
-  float yaw = 30.0f;           ///< --yaw: degrees about world +Y.
-  float pitch = -20.0f;        ///< --pitch: degrees about the view's X, in [-90, 90].
-  float zoom = 1.0f;           ///< --zoom: camera distance factor after fitting (< 1 closer).
-  int width = 1280;            ///< --width: window or screenshot width, pixels.
-  int height = 800;            ///< --height: window or screenshot height, pixels.
-  int supersample = 1;         ///< --supersample: render N x N times larger, box-filter down.
-  bool headless = false;       ///< --headless: no window, offscreen only.
-  std::string screenshot;      ///< --screenshot: PNG to write (needs --headless).
+  float yaw = 30.0f;       ///< --yaw: degrees about world +Y.
+  float pitch = -20.0f;    ///< --pitch: degrees about the view's X, in [-90, 90].
+  float zoom = 1.0f;       ///< --zoom: camera distance factor after fitting (< 1 closer).
+  int width = 1280;        ///< --width: window or screenshot width, pixels.
+  int height = 800;        ///< --height: window or screenshot height, pixels.
+  int supersample = 1;     ///< --supersample: render N x N times larger, box-filter down.
+  bool headless = false;   ///< --headless: no window, offscreen only.
+  std::string screenshot;  ///< --screenshot: PNG to write (needs --headless).
   /// Largest --supersample accepted; 1 leaves the option out (a program whose screenshot
   /// carries an ImGui panel drawn at window scale, which supersampling would shrink).
   int maxSupersample = 4;
