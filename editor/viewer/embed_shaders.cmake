@@ -8,6 +8,17 @@ string(APPEND body "namespace spheremesh::viewer {\n\nnamespace {\nstruct Entry 
 foreach(file ${shader_files})
   get_filename_component(name ${file} NAME)
   file(READ ${file} text)
+  # `#include "NAME.glsl"` lines are replaced by that file of SHADER_DIR (one level: snippets
+  # such as lighting.glsl include nothing), so shaders share code without a GLSL extension.
+  string(REGEX MATCHALL "#include \"[A-Za-z0-9_.]+\"" includes "${text}")
+  foreach(line ${includes})
+    string(REGEX REPLACE "#include \"([A-Za-z0-9_.]+)\"" "\\1" included "${line}")
+    if(NOT EXISTS ${SHADER_DIR}/${included})
+      message(FATAL_ERROR "${file}: ${line}: no such file in ${SHADER_DIR}")
+    endif()
+    file(READ ${SHADER_DIR}/${included} snippet)
+    string(REPLACE "${line}" "${snippet}" text "${text}")
+  endforeach()
   string(FIND "${text}" ")glsl\"" clash)
   if(NOT clash EQUAL -1)
     message(FATAL_ERROR "${file} contains the raw-string delimiter )glsl\"")
