@@ -17,24 +17,9 @@ mkdir -p "$work"
 build=$(cd "$build" && pwd); work=$(cd "$work" && pwd)
 edit="$build/builder/spheremesh-edit"
 cli="$build/builder/spheremesh"
-fail=0
-ok() { echo "ok   $*"; }
-bad() { echo "FAIL $*"; fail=1; }
+source "$src/tests/program_test_lib.sh"
 
-cat > "$work/fig.sphere-mesh" <<'SM'
-Sphere Mesh 2.0
-Duration: 0 seconds
-5 1 2
-====================
-0 0 0 0.35
-1.2 0.1 0 0.3
-0.5 1.0 0.1 0.25
--0.9 1.2 0 0.12
-2.0 -0.5 0.2 0.1
-0 1 2
-2 3
-1 4
-SM
+write_figure "$work/fig.sphere-mesh"
 # A closed box around the figure: the target mesh.
 cat > "$work/box.obj" <<'OBJ'
 v -1.3 -0.8 -0.5

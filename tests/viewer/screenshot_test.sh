@@ -11,28 +11,13 @@ view="$build/builder/spheremesh-view"
 check="$build/editor/spheremesh-viewer-glcheck"
 mkdir -p "$work"
 if [ -z "${DISPLAY:-}" ]; then echo "skip: no DISPLAY (run under xvfb-run -a)"; exit 77; fi
-fail=0
-ok() { echo "ok   $*"; }
-bad() { echo "FAIL $*"; fail=1; }
+source "$src/tests/program_test_lib.sh"
 
 "$check"; rc=$?
 if [ $rc -eq 77 ]; then echo "skip: no GL context"; exit 77; fi
 [ $rc -eq 0 ] && ok "glcheck" || bad "glcheck (exit $rc)"
 
-cat > "$work/fig.sphere-mesh" <<'SM'
-Sphere Mesh 2.0
-Duration: 0 seconds
-5 1 2
-====================
-0 0 0 0.35
-1.2 0.1 0 0.3
-0.5 1.0 0.1 0.25
--0.9 1.2 0 0.12
-2.0 -0.5 0.2 0.1
-0 1 2
-2 3
-1 4
-SM
+write_figure "$work/fig.sphere-mesh"
 cat > "$work/quad.obj" <<'OBJ'
 v -2 -2 -0.5
 v 3 -2 -0.5
