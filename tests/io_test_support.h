@@ -99,6 +99,17 @@ inline void expectSameMesh(const SphereMesh& a, const SphereMesh& b) {
   }
 }
 
+// The message of the spheremesh::Error that @p f throws ("" and a failure when none).
+inline std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected spheremesh::Error";
+  return {};
+}
+
 // Expects @p f to throw spheremesh::Error whose one-line message holds every one of @p parts.
 inline void expectError(const std::function<void()>& f, const std::vector<std::string>& parts) {
   try {

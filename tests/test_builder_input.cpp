@@ -10,6 +10,8 @@
 #include <unistd.h>
 #include <glm/geometric.hpp>
 
+#include "io_test_support.h"
+#include "procedural_meshes.h"
 #include "spheremesh/error.h"
 #include "spheremesh/mesh_input.h"
 
@@ -61,15 +63,7 @@ double signedVolume(const TriangleMesh& m) {
   return v;
 }
 
-std::string expectError(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected spheremesh::Error";
-  return {};
-}
+using testing::errorOf;
 
 TEST(MeshInput, ReadsObjCube) {
   TempDir dir;
@@ -111,45 +105,44 @@ TEST(MeshInput, ReadsAsciiStlAndPly) {
 }
 
 TEST(MeshInput, MissingFileIsClearError) {
-  const std::string msg = expectError([] { readTriangleMesh("/nonexistent/dir/mesh.obj"); });
+  const std::string msg = errorOf([] { readTriangleMesh("/nonexistent/dir/mesh.obj"); });
   EXPECT_NE(msg.find("no such file"), std::string::npos) << msg;
   EXPECT_NE(msg.find("/nonexistent/dir/mesh.obj"), std::string::npos) << msg;
 }
 
 TEST(MeshInput, DirectoryAndUnknownExtensionAreErrors) {
   TempDir dir;
-  EXPECT_NE(expectError([&] { readTriangleMesh(dir.path("")); }).find("directory"),
-            std::string::npos);
-  const std::string msg = expectError([&] { readTriangleMesh(dir.write("a.xyz", "1 2 3\n")); });
+  EXPECT_NE(errorOf([&] { readTriangleMesh(dir.path("")); }).find("directory"), std::string::npos);
+  const std::string msg = errorOf([&] { readTriangleMesh(dir.write("a.xyz", "1 2 3\n")); });
   EXPECT_NE(msg.find("unknown mesh format"), std::string::npos) << msg;
 }
 
 TEST(MeshInput, EmptyAndFacelessFilesAreErrors) {
   TempDir dir;
-  const std::string empty = expectError([&] { readTriangleMesh(dir.write("empty.obj", "")); });
+  const std::string empty = errorOf([&] { readTriangleMesh(dir.write("empty.obj", "")); });
   EXPECT_NE(empty.find("empty.obj"), std::string::npos) << empty;
   const std::string faceless =
-      expectError([&] { readTriangleMesh(dir.write("pts.obj", "v 0 0 0\nv 1 0 0\n")); });
+      errorOf([&] { readTriangleMesh(dir.write("pts.obj", "v 0 0 0\nv 1 0 0\n")); });
   EXPECT_NE(faceless.find("pts.obj"), std::string::npos) << faceless;
 }
 
 TEST(MeshInput, MalformedOffIsError) {
   TempDir dir;
   const std::string msg =
-      expectError([&] { readTriangleMesh(dir.write("bad.off", "OFF\n3 1 0\n0 0 0\nfoo\n")); });
+      errorOf([&] { readTriangleMesh(dir.write("bad.off", "OFF\n3 1 0\n0 0 0\nfoo\n")); });
   EXPECT_NE(msg.find("bad.off"), std::string::npos) << msg;
 }
 
 TEST(MeshInput, NanCoordinatesAreError) {
   TempDir dir;
-  const std::string msg = expectError(
+  const std::string msg = errorOf(
       [&] { readTriangleMesh(dir.write("nan.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n")); });
   EXPECT_NE(msg.find("nan.obj"), std::string::npos) << msg;
 }
 
 TEST(MeshInput, AllDegenerateFacesIsError) {
   TempDir dir;
-  const std::string msg = expectError(
+  const std::string msg = errorOf(
       [&] { readTriangleMesh(dir.write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n")); });
   EXPECT_NE(msg.find("no faces"), std::string::npos) << msg;
 }
@@ -249,20 +242,7 @@ TEST(PrepareMesh, NonFiniteThrows) {
 }
 
 TriangleMesh gridTorus(int nu, int nv) {
-  TriangleMesh m;
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      const float u = 6.2831853f * i / nu, v = 6.2831853f * j / nv;
-      const float rr = 2.0f + 0.5f * std::cos(v);
-      m.positions.push_back({rr * std::cos(u), rr * std::sin(u), 0.5f * std::sin(v)});
-    }
-  auto at = [&](int i, int j) { return static_cast<uint32_t>((i % nu) * nv + (j % nv)); };
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-    }
-  return m;
+  return procedural::makeTorus(2.0f, 0.5f, nu, nv);
 }
 
 TEST(PrepareMesh, PredecimatesToFaceCount) {

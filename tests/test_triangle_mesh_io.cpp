@@ -14,21 +14,13 @@
 
 #include <gtest/gtest.h>
 
+#include "io_test_support.h"
 #include "spheremesh/error.h"
 
 namespace spheremesh {
 namespace {
 
-// The message of the spheremesh::Error that @p f throws ("" and a failure when none).
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected spheremesh::Error";
-  return {};
-}
+using testing::errorOf;
 
 #define EXPECT_HAS(haystack, needle) \
   EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
