@@ -213,8 +213,6 @@ TEST(ScaleStress, SignedDistanceAndClosestPointAgreeWithOracleAtEveryScale) {
     const SphereMesh unit = canonicalize(model.mesh);
     const double size = extent(unit);
     const std::vector<dvec3> qs = probes(unit, rng, 24);
-    std::vector<double> want;
-    for (dvec3 q : qs) want.push_back(oracleDistance(unit, q));
     for (const Placement& pl : placements()) {
       const dvec3 off = offsetOf(pl, size);
       const double tol = tolerance(size, pl.offsetFactor * size);
@@ -245,7 +243,6 @@ TEST(ScaleStress, SignedDistanceAndClosestPointAgreeWithOracleAtEveryScale) {
           }
         }
       }
-      (void)want;
     }
   }
 }

@@ -31,20 +31,30 @@ float SphereMeshView::thinRadius() const {
   return 0.004f * glm::length(b.max - b.min);
 }
 
+namespace {
+
+// The flat faces of triangle @p t's wedge as drawn at @p blend (interpolated radii move toward
+// @p thin), appended to the arrays; false when that wedge has none.
+bool blendedWedgeFaces(const SphereMesh& m, const Triangle& t, float thin, float blend,
+                       std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals) {
+  auto at = [&](uint32_t i) {
+    const Sphere& s = m.spheres[i];
+    return Sphere{s.center, s.radius + (thin - s.radius) * blend};
+  };
+  return wedgeFaces(at(t.a), at(t.b), at(t.c), positions, normals);
+}
+
+}  // namespace
+
 std::vector<uint8_t> SphereMeshView::trianglesWithFaces(float low, float high, float blend) const {
   const float thin = thinRadius();
   std::vector<uint8_t> flags(mesh_.triangles.size(), 0);
   std::vector<glm::vec3> p, n;
-  auto at = [&](const Sphere& s, float b) {
-    return Sphere{s.center, s.radius + (thin - s.radius) * b};
-  };
   for (size_t i = 0; i < mesh_.triangles.size(); ++i) {
-    const Triangle& t = mesh_.triangles[i];
-    const Sphere &a = mesh_.spheres[t.a], &b = mesh_.spheres[t.b], &c = mesh_.spheres[t.c];
     bool all = true;
     for (float x : {low, high, blend}) {
       p.clear(), n.clear();
-      all = all && wedgeFaces(at(a, x), at(b, x), at(c, x), p, n);
+      all = all && blendedWedgeFaces(mesh_, mesh_.triangles[i], thin, x, p, n);
     }
     flags[i] = all ? 1 : 0;
   }
@@ -52,18 +62,14 @@ std::vector<uint8_t> SphereMeshView::trianglesWithFaces(float low, float high, f
 }
 
 bool SphereMeshView::rebuildFaces() {
-  const float thin = thinRadius(), blend = style.blend;
+  const float thin = thinRadius();
   std::vector<glm::vec3> positions, normals;
-  auto at = [&](const Sphere& s) { return Sphere{s.center, s.radius + (thin - s.radius) * blend}; };
-  for (size_t i = 0; i < facesDrawn_.size(); ++i) {
-    if (!facesDrawn_[i]) continue;
-    const Triangle& t = mesh_.triangles[i];
-    if (!wedgeFaces(at(mesh_.spheres[t.a]), at(mesh_.spheres[t.b]), at(mesh_.spheres[t.c]),
-                    positions, normals))
+  for (size_t i = 0; i < facesDrawn_.size(); ++i)
+    if (facesDrawn_[i] &&
+        !blendedWedgeFaces(mesh_, mesh_.triangles[i], thin, style.blend, positions, normals))
       return false;
-  }
   faces_.upload(positions, normals);
-  facesBlend_ = blend;
+  facesBlend_ = style.blend;
   return true;
 }
 
