@@ -73,21 +73,22 @@ SphereMesh optimizeSphereMesh(const TriangleMesh& mesh, const SphereMesh& model,
   const detail::Target target =
       detail::makeTarget(mesh, settings.meshSamples, settings.boundarySamples, settings.seed);
   detail::Model m = detail::toModel(model);
-  detail::SearchOptions so;
-  so.timeBudgetMs = settings.timeBudgetMs;
-  rep.connectivityMoves = size_t(detail::improveConnectivity(target, m, so));
-  detail::fitModel(target, m, finalFit());
-  SphereMesh out = detail::toSphereMesh(m);
-  const AssessmentResult after = measure(mesh, out, settings.checkSamples, settings.seed);
-  if (worst(after) < worst(before)) {
-    rep.abPercent = after.meshToSphereMesh.maxPercent;
-    rep.baPercent = after.sphereMeshToMesh.maxPercent;
-  } else {
-    out = canonicalize(model);
-    rep.keptSqem = true;
-    rep.abPercent = rep.sqemAbPercent;
-    rep.baPercent = rep.sqemBaPercent;
+  detail::TopologyOptions to;
+  to.timeBudgetMs = settings.timeBudgetMs;
+  rep.connectivityMoves = size_t(detail::refineTopology(target, m, to));
+  SphereMesh out = canonicalize(model);
+  AssessmentResult outQ = before;
+  rep.keptSqem = true;
+  // As in buildOptimized: the check measure picks the topology search's result, the final fit's,
+  // or the input.
+  for (int stage = 0; stage < 2; ++stage) {
+    if (stage == 1) detail::fitModel(target, m, finalFit());
+    const SphereMesh candidate = detail::toSphereMesh(m);
+    const AssessmentResult q = measure(mesh, candidate, settings.checkSamples, settings.seed);
+    if (worst(q) < worst(outQ)) out = candidate, outQ = q, rep.keptSqem = false;
   }
+  rep.abPercent = outQ.meshToSphereMesh.maxPercent;
+  rep.baPercent = outQ.sphereMeshToMesh.maxPercent;
   rep.optimizeMs = msSince(t0);
   return out;
 }
@@ -165,23 +166,30 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
     detail::collapseMeasured(target, m, so, nullptr);
     trace("measured collapse", t0, &target, &m, &mesh);
     rep.collapses = rep.startSpheres - m.spheres.size();
+    // The check measure picks among the stages' results: a stage can lower the sampled error
+    // that it optimises and still raise the densely measured one (a fit that overfits the
+    // boundary samples, a move kept on a lucky draw).
+    SphereMesh best = result.build.mesh;
+    AssessmentResult bestQ = sqem;
+    rep.keptSqem = true;
+    auto consider = [&](const detail::Model& model) {
+      const SphereMesh candidate = detail::toSphereMesh(model);
+      const AssessmentResult q = measure(mesh, candidate, settings.checkSamples, settings.seed);
+      if (worst(q) < worst(bestQ)) best = candidate, bestQ = q, rep.keptSqem = false;
+    };
+    consider(m);
+    detail::TopologyOptions to;
     if (settings.timeBudgetMs > 0.0)
-      so.timeBudgetMs = std::max(1.0, settings.timeBudgetMs * 0.85 - msSince(t0));
-    rep.connectivityMoves = size_t(detail::improveConnectivity(target, m, so));
-    trace("element moves", t0, &target, &m, &mesh);
+      to.timeBudgetMs = std::max(1.0, settings.timeBudgetMs * 0.85 - msSince(t0));
+    rep.connectivityMoves = size_t(detail::refineTopology(target, m, to));
+    trace("topology search", t0, &target, &m, &mesh);
+    consider(m);
     detail::fitModel(target, m, finalFit());
     trace("final fit", t0, &target, &m, &mesh);
-    const SphereMesh out = detail::toSphereMesh(m);
-    const AssessmentResult q = measure(mesh, out, settings.checkSamples, settings.seed);
-    if (worst(q) < worst(sqem)) {
-      result.build.mesh = out;
-      rep.abPercent = q.meshToSphereMesh.maxPercent;
-      rep.baPercent = q.sphereMeshToMesh.maxPercent;
-    } else {
-      rep.keptSqem = true;
-      rep.abPercent = rep.sqemAbPercent;
-      rep.baPercent = rep.sqemBaPercent;
-    }
+    consider(m);
+    result.build.mesh = best;
+    rep.abPercent = bestQ.meshToSphereMesh.maxPercent;
+    rep.baPercent = bestQ.sphereMeshToMesh.maxPercent;
   }
   result.build.report.counts = countElements(result.build.mesh);
   rep.optimizeMs = msSince(t0);

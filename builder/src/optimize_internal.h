@@ -154,4 +154,27 @@ void collapseMeasured(const Target& target, Model& model, const SearchOptions& o
 // segment to a triangle with a neighbour); keeps each that lowers the sampled error.
 int improveConnectivity(const Target& target, Model& model, const SearchOptions& options);
 
+// How the topology search (optimize_search.cpp) runs; every limit is a count, so the result does
+// not depend on the machine.
+struct TopologyOptions {
+  FitOptions stepFit{1, 8, 12.0, 1.0, false};  // the short fit after each accepted move
+  int newBoundarySamples = 192;                // fresh boundary samples of a move's new elements
+  int moveRounds = 12;        // accepted element moves at most, before and after the splits
+  int neighbours = 5;         // each sphere's nearest spheres, by surface gap, for new elements
+  double maxGap = 1.0;        // ... whose gap is under this many times the larger radius
+  int splitRounds = 8;        // accepted split-merge moves at most
+  int splitCandidates = 4;    // worst spheres tried per round
+  int splitTrials = 20;       // split-merge moves tried at most
+  int splitMoveRounds = 0;    // element moves after each split-merge, before it is judged
+  int movesTried = 2;         // best-ranked element moves refitted and measured per round
+  double minGain = 1e-3;      // relative drop of the sampled score that a move must bring
+  double timeBudgetMs = 0.0;  // > 0: no further split-merge once spent (load-dependent result)
+};
+
+// At the model's sphere count: element moves (add a segment or a triangle between nearby
+// spheres, drop an element, a triangle to its sides) and split-merge moves (split the sphere
+// with the worst error, collapse the cheapest pair elsewhere), each kept only when the sampled
+// error drops. Returns the number of accepted moves.
+int refineTopology(const Target& target, Model& model, const TopologyOptions& options);
+
 }  // namespace spheremesh::detail
