@@ -1,13 +1,19 @@
 // Rigid bodies with sphere-mesh shapes in a PhysicsWorld: resting on the ground and on static
 // sphere-mesh scenery, bounce, friction, stacking that settles and sleeps, kinematic pushing,
-// tunnelling at speed, bad input, and a soak with bounded energy.
+// deforming (animated) colliders that lift and push bodies, tunnelling at speed, bad input, and
+// a soak with bounded energy.
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <glm/gtc/quaternion.hpp>
 
+#include "spheremesh/deforming_shape.h"
 #include "spheremesh/error.h"
 #include "spheremesh/physics_world.h"
 
@@ -37,6 +43,28 @@ std::shared_ptr<const sm::Shape> slab(float a, float b, float r) {
                {{-a / 2, 0, b / 2}, r}};
   m.triangles = {{0, 1, 2}, {0, 2, 3}};
   return std::make_shared<const sm::Shape>(m);
+}
+
+// The slab mesh of slab() with its spheres moved by @p offset.
+sm::SphereMesh slabMesh(float a, float b, float r, glm::vec3 offset) {
+  sm::SphereMesh m = slab(a, b, r)->mesh();
+  for (sm::Sphere& s : m.spheres) s.center += offset;
+  return m;
+}
+
+// A deforming collider whose spheres are @p mesh's translated linearly by @p keys (time,
+// offset), held at the ends.
+sm::ColliderId deformingCollider(sm::PhysicsWorld& w, const sm::SphereMesh& mesh,
+                                 std::initializer_list<std::pair<float, glm::vec3>> keys) {
+  std::vector<sm::SphereKeyframe> frames;
+  for (auto [t, offset] : keys) {
+    sm::SphereKeyframe k{t, mesh.spheres};
+    for (sm::Sphere& s : k.spheres) s.center += offset;
+    frames.push_back(std::move(k));
+  }
+  sm::DeformingColliderDef def;
+  def.animation = std::make_shared<const sm::DeformingShape>(mesh, std::move(frames), false);
+  return w.createDeformingCollider(def);
 }
 
 bool finite(glm::vec3 v) {
@@ -160,6 +188,61 @@ TEST(RigidBody, KinematicBodyPushesADynamicOne) {
   for (int i = 0; i < 90; ++i) w.step();
   EXPECT_NEAR(w.body(kid).position.x, 0.5f, 1e-3f);
   EXPECT_GT(w.body(b).position.x, w.body(kid).position.x + 0.45f);
+}
+
+// A 2 m platform (a slab 0.2 m thick, top at y = 0.6) holds still for 1 s, then rises at
+// 0.5 m/s for 2 s. The oracle: a slab dropped on it falls asleep while the platform holds, is
+// woken when it starts to move, then rises with it at the platform's speed, its bottom face never
+// more than 5 mm into the platform's top (the contact is a tangent plane moved by the surface
+// velocity in every substep, so only the first substep of a change of speed lags).
+TEST(RigidBody, BodyRidesARisingDeformingCollider) {
+  sm::PhysicsWorld w;
+  sm::SphereMesh platform = slabMesh(2.0f, 2.0f, 0.1f, {0, 0.5f, 0});
+  sm::ColliderId cid =
+      deformingCollider(w, platform, {{0.0f, {0, 0, 0}}, {1.0f, {0, 0, 0}}, {3.0f, {0, 1, 0}}});
+  sm::RigidBodyId b = drop(w, slab(0.3f, 0.3f, 0.05f), {0.1f, 0.7f, -0.2f});
+  auto top = [&] { return w.collider(cid).spheres[0].center.y + 0.1f; };
+  float deepest = 0.0f;
+  bool slept = false;
+  for (int i = 0; i < 170; ++i) {  // to t = 2.83 s, before the platform stops
+    w.step();
+    const sm::RigidBody& body = w.body(b);
+    if (i >= 20) deepest = std::max(deepest, top() - (body.position.y - 0.05f));
+    if (i == 58) slept = !body.awake;  // t = 0.98 s
+    if (i >= 75) {                     // t >= 1.27 s: riding up
+      EXPECT_NEAR(body.linearVelocity.y, 0.5f, 0.02f) << "step " << i;
+      EXPECT_LT(std::abs(body.linearVelocity.x) + std::abs(body.linearVelocity.z), 0.02f);
+    }
+  }
+  EXPECT_TRUE(slept);
+  EXPECT_LT(deepest, 0.005f);
+  EXPECT_NEAR(w.body(b).position.y - 0.05f, top(), 0.005f);
+  EXPECT_NEAR(w.body(b).position.x, 0.1f, 0.01f);  // carried straight up, not slid
+}
+
+// A 0.3 m ball collider sweeps along +x at 2 m/s, 0.3 m above the ground, into a 0.2 m ball
+// at rest on the ground. The oracle: the ball is pushed along +x (the surface velocity's
+// direction), at least as fast as the collider while it is pushed, and never overlaps it by
+// more than 1 cm.
+TEST(RigidBody, DeformingColliderPushesABodyAlongItsMotion) {
+  sm::PhysicsWorld w;
+  sm::SphereMesh ball;
+  ball.spheres = {{{0, 0.3f, 0}, 0.3f}};
+  sm::ColliderId cid = deformingCollider(w, ball, {{0.0f, {-1, 0, 0}}, {2.0f, {3, 0, 0}}});
+  sm::RigidBodyId b = drop(w, sphere(0.2f), {0, 0.2f, 0.02f});
+  float deepest = 0.0f;
+  for (int i = 0; i < 60; ++i) {  // 1 s: contact from about 0.25 s on
+    w.step();
+    glm::vec3 c = w.collider(cid).spheres[0].center;
+    deepest = std::max(deepest, 0.5f - glm::length(w.body(b).position - c));
+  }
+  const sm::RigidBody& body = w.body(b);
+  EXPECT_LT(deepest, 0.01f);
+  EXPECT_GE(body.linearVelocity.x, 1.9f);
+  // Along the line of centres: the ball sits 2 cm off the collider's path in z and y.
+  EXPECT_LT(std::abs(body.linearVelocity.z), 0.1f * body.linearVelocity.x);
+  EXPECT_GT(body.linearVelocity.z, 0.0f);
+  EXPECT_GT(body.position.x, w.collider(cid).spheres[0].center.x + 0.45f);
 }
 
 TEST(RigidBody, FastBodyDoesNotTunnelThroughAThinSlabAtTheSpeedCap) {

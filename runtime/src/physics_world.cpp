@@ -195,13 +195,16 @@ glm::vec3 closestBarycentric(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c)
 
 }  // namespace
 
-// A sample sphere of body a against body b's surface (or the ground plane when b == kGround).
+// A sample sphere of body a against body b's surface, the ground plane (b == kGround) or a
+// deforming collider's surface (deforming: b == kGround, collider names it).
 struct PhysicsWorld::RigidContact {
   uint32_t a = 0, b = kGround;
+  uint32_t collider = kGround;  // deforming collider index, or kGround when not one
   glm::vec3 sampleLocal{0.0f};  // a's sample centre, body-local
   float sampleRadius = 0.0f;
-  glm::vec3 anchor{0.0f};  // b-local surface point (unused for the ground)
-  glm::vec3 normal{0.0f};  // b-local outward normal, or the world ground normal
+  glm::vec3 anchor{0.0f};  // b-local surface point, deforming world point at step end, or unused
+  glm::vec3 normal{0.0f};  // b-local outward normal, or world (ground, deforming)
+  glm::vec3 surfaceVelocity{0.0f};  // deforming only: the collider's surface velocity there
   // Separation when last evaluated (<= 0: touching) and the bodies' swept bounds then.
   float gap = 0.0f, sweptA = 0.0f, sweptB = 0.0f, turnedB = 0.0f;
   float staticFriction = 0.0f, dynamicFriction = 0.0f, restitution = 0.0f;
@@ -209,6 +212,22 @@ struct PhysicsWorld::RigidContact {
   glm::vec3 n{0.0f}, rA{0.0f}, rB{0.0f};
   float lambda = 0.0f, vnBefore = 0.0f;
   bool touched = false;
+};
+
+// The contacts [first, end) of one body against one other body, the ground or one deforming
+// collider (contiguous in bodyContacts_), with what lets a substep skip them all at once: every
+// contact's gap was at least minGap when the bodies were at xA, xB with turn bounds turnA, turnB
+// (their sweptAngle then). Since then a contact's depth d = -u_B . n_B + const (u_B: the sample
+// centre relative to b's centre in b's frame) changed by at most |du| + |u| tB <= |dxA - dxB| +
+// R_A tA + (|xA - xB| + R_A) tB, R_A the bounding radius of a: the bodies' relative motion, so a
+// pile falling together skips its speculative contacts. minGap <= 0: evaluate every substep.
+struct PhysicsWorld::ContactGroup {
+  uint32_t a = 0, b = kGround;
+  uint32_t first = 0, end = 0;
+  float minGap = 0.0f, turnA = 0.0f, turnB = 0.0f;
+  glm::vec3 xA{0.0f}, xB{0.0f};
+  bool solved = false;     // a contact of it was solved in this substep
+  bool deforming = false;  // against a deforming collider: its surface moves, never skipped
 };
 
 // A cloth particle against a fixed plane dot(normal, x) = offset: the ground, or the tangent plane
@@ -387,7 +406,7 @@ void PhysicsWorld::step() {
     refreshInverseInertia();
     for (Cloth& c : cloths_) c.integrateSubstep(settings_.gravity, h);
     for (Cloth& c : cloths_) c.solveSubstep(h);
-    solveBodyContacts(h);
+    solveBodyContacts(h, dt - float(s + 1) * h);
     solveParticleContacts(h, dt - float(s + 1) * h);
     updateBodyVelocities(h);
     for (Cloth& c : cloths_) c.velocitySubstep(h, settings_.maxLinearSpeed);
@@ -429,6 +448,19 @@ void PhysicsWorld::detectBodyContacts(float dt) {
           (glm::length(b.linearVelocity) + glm::length(b.angularVelocity) * b.boundingRadius) * dt;
     boxes[i] = expand(b.worldBounds(), travel[i] + 0.5f * settings_.contactMargin);
   }
+  // A moving deforming collider wakes the sleeping bodies it may reach in this step (before the
+  // broad phase, so that their pairs with other sleeping bodies are found too).
+  for (const DeformingCollider& dc : colliders_) {
+    if (!(dc.maxSurfaceSpeed > 0.0f)) continue;
+    const Aabb reach = expand(dc.shape->bounds(), dc.maxSurfaceSpeed * dt);
+    for (uint32_t i = 0; i < n; ++i) {
+      RigidBody& b = bodies_[i];
+      if (b.type == RigidBodyType::Dynamic && !b.awake && boxes[i].overlaps(reach)) {
+        b.awake = true;
+        b.sleepTime = 0.0f;
+      }
+    }
+  }
   std::vector<uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
   std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
@@ -457,11 +489,37 @@ void PhysicsWorld::detectBodyContacts(float dt) {
   std::sort(pairs.begin(), pairs.end());
   stats_.bodyPairs = uint32_t(pairs.size());
 
+  // World bounding spheres of the primitives of every small shape, for the exact pair cull
+  // below (primFirst[i] == UINT32_MAX: body i's shape is not small).
+  std::vector<uint32_t> primFirst(n, UINT32_MAX);
+  std::vector<Sphere> primSpheres;
+  for (uint32_t i = 0; i < n; ++i) {
+    const RigidBody& b = bodies_[i];
+    const std::vector<Primitive>& prims = b.shape->primitives();
+    if (prims.size() > kSmallShape) continue;
+    primFirst[i] = uint32_t(primSpheres.size());
+    for (const Primitive& p : prims)
+      primSpheres.push_back({b.shapeToWorld(p.boundingSphere.center), p.boundingSphere.radius});
+  }
+
   // Samples of a against b's exact distance. Everything is done in a's body frame and b's shape
   // frame with one composed rotation per pair, and a sample is transformed only when it comes
   // within reach of b's bounding sphere (both are exact culls: a sample within its radius plus
   // the margin of b's solid is within that of the sphere and of b's shape box).
-  auto sampleAgainst = [&](uint32_t ia, uint32_t ib, float margin) {
+  contactGroups_.clear();
+  auto addGroup = [&](uint32_t ia, uint32_t ib, size_t first, float minGap) {
+    if (bodyContacts_.size() == first) return;
+    ContactGroup g;
+    g.a = ia;
+    g.b = ib;
+    g.first = uint32_t(first);
+    g.end = uint32_t(bodyContacts_.size());
+    g.minGap = minGap;
+    g.xA = bodies_[ia].position;
+    if (ib != kGround) g.xB = bodies_[ib].position;
+    contactGroups_.push_back(g);
+  };
+  auto sampleAgainst = [&](uint32_t ia, uint32_t ib, float margin, uint32_t reachableB) {
     const RigidBody &a = bodies_[ia], &b = bodies_[ib];
     const Shape& shape = *b.shape;
     const glm::quat toB = glm::conjugate(b.orientation);
@@ -479,6 +537,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     if (small) {
       const float reachA = a.boundingRadius + margin;
       for (uint32_t i = 0; i < prims.size(); ++i) {
+        if (!(reachableB >> i & 1u)) continue;
         const Sphere& bs = prims[i].boundingSphere;
         glm::vec3 q = bs.center - aOriginInB;
         float r = reachA + bs.radius;
@@ -493,6 +552,8 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     c.dynamicFriction = combineFriction(a.dynamicFriction, b.dynamicFriction);
     c.restitution = std::max(a.restitution, b.restitution);
     const uint32_t sampleCount = uint32_t(a.samples.size());
+    const size_t first = bodyContacts_.size();
+    float minGap = INFINITY;
     for (uint32_t k = 0; k < sampleCount; ++k) {
       if (k % RigidBody::kSampleGroup == 0) {
         const Sphere& g = a.sampleGroups[k / RigidBody::kSampleGroup];
@@ -521,8 +582,10 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       c.anchor = cp.point - b.localCenter;
       c.normal = cp.normal;
       c.gap = cp.distance - s.radius;
+      minGap = std::min(minGap, c.gap);
       bodyContacts_.push_back(c);
     }
+    addGroup(ia, ib, first, minGap);
   };
   for (auto [i, j] : pairs) {
     RigidBody &bi = bodies_[i], &bj = bodies_[j];
@@ -539,8 +602,71 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     glm::vec3 gap = bj.position - bi.position;
     float reach = bi.boundingRadius + bj.boundingRadius + margin;
     if (glm::dot(gap, gap) >= reach * reach) continue;
-    sampleAgainst(i, j, margin);
-    sampleAgainst(j, i, margin);
+    // Between small shapes, the same test per primitive pair: a sample lies inside a primitive
+    // of its body, so one within the margin of a primitive q of the other has a primitive whose
+    // bounding sphere comes within the margin of q's. The masks keep, per side, the primitives
+    // some primitive of the other side can reach (the 1e-5 m spare keeps the cull conservative
+    // under rounding, so the contacts found are the same as without it).
+    uint32_t reachI = ~0u, reachJ = ~0u;
+    if (primFirst[i] != UINT32_MAX && primFirst[j] != UINT32_MAX) {
+      reachI = reachJ = 0u;
+      const uint32_t ci = uint32_t(bi.shape->primitives().size());
+      const uint32_t cj = uint32_t(bj.shape->primitives().size());
+      for (uint32_t p = 0; p < ci; ++p) {
+        const Sphere& sp = primSpheres[primFirst[i] + p];
+        for (uint32_t q = 0; q < cj; ++q) {
+          const Sphere& sq = primSpheres[primFirst[j] + q];
+          glm::vec3 d = sq.center - sp.center;
+          float r = sp.radius + sq.radius + margin + 1e-5f;
+          if (glm::dot(d, d) < r * r) {
+            reachI |= 1u << p;
+            reachJ |= 1u << q;
+          }
+        }
+      }
+      if (reachI == 0u) continue;
+    }
+    sampleAgainst(i, j, margin, reachJ);
+    sampleAgainst(j, i, margin, reachI);
+  }
+  // Bodies against deforming colliders: the samples of the body against the collider's exact
+  // distance at the end of the step (its shape now), like a cloth particle; the solver moves the
+  // tangent plane back along the surface velocity to each substep's time.
+  for (uint32_t k = 0; k < colliders_.size(); ++k) {
+    const DeformingCollider& dc = colliders_[k];
+    const Aabb cbox = expand(dc.shape->bounds(), dc.maxSurfaceSpeed * dt);
+    for (uint32_t i = 0; i < n; ++i) {
+      const RigidBody& b = bodies_[i];
+      if (!b.movable() || !boxes[i].overlaps(expand(cbox, 0.5f * settings_.contactMargin)))
+        continue;
+      const float margin = settings_.contactMargin + travel[i] + dc.maxSurfaceSpeed * dt;
+      const Aabb reach = expand(cbox, travel[i] + settings_.contactMargin);
+      RigidContact c;
+      c.a = i;
+      c.b = kGround;
+      c.collider = k;
+      c.staticFriction = combineFriction(b.staticFriction, dc.staticFriction);
+      c.dynamicFriction = combineFriction(b.dynamicFriction, dc.dynamicFriction);
+      c.restitution = b.restitution;
+      const size_t first = bodyContacts_.size();
+      for (const Sphere& s : b.samples) {
+        glm::vec3 p = b.toWorld(s.center);
+        if (!expand(reach, s.radius).contains(p)) continue;
+        ClosestPoint cp;
+        uint32_t prim = 0;
+        if (!nearestWithin(*dc.shape, p, s.radius + margin, &cp, &prim)) continue;
+        c.sampleLocal = s.center;
+        c.sampleRadius = s.radius;
+        c.anchor = cp.point;
+        c.normal = cp.normal;
+        c.surfaceVelocity = dc.surfaceVelocity(prim, cp.point, cp.normal);
+        c.gap = cp.distance - s.radius;
+        bodyContacts_.push_back(c);
+      }
+      // The surface moves within the step: these are evaluated in every substep (minGap 0).
+      addGroup(i, kGround, first, 0.0f);
+      if (bodyContacts_.size() > first) contactGroups_.back().deforming = true;
+    }
   }
   if (settings_.groundPlane) {
     const glm::vec3 gn = settings_.groundNormal;
@@ -555,6 +681,8 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       c.staticFriction = combineFriction(b.staticFriction, settings_.groundStaticFriction);
       c.dynamicFriction = combineFriction(b.dynamicFriction, settings_.groundDynamicFriction);
       c.restitution = std::max(b.restitution, settings_.groundRestitution);
+      const size_t first = bodyContacts_.size();
+      float minGap = INFINITY;
       for (uint32_t k = 0; k < b.cornerCount; ++k) {
         const Sphere& s = b.samples[k];
         float height = glm::dot(gn, b.toWorld(s.center)) - settings_.groundHeight - s.radius;
@@ -562,8 +690,10 @@ void PhysicsWorld::detectBodyContacts(float dt) {
         c.sampleLocal = s.center;
         c.sampleRadius = s.radius;
         c.gap = height;
+        minGap = std::min(minGap, height);
         bodyContacts_.push_back(c);
       }
+      addGroup(i, kGround, first, minGap);
     }
   }
   stats_.rigidContacts = uint32_t(bodyContacts_.size());
@@ -760,74 +890,122 @@ void PhysicsWorld::refreshInverseInertia() {
   for (size_t i = 0; i < bodies_.size(); ++i) inverseInertia_[i] = bodies_[i].inverseInertiaWorld();
 }
 
-void PhysicsWorld::solveBodyContacts(float h) {
-  (void)h;  // contacts are hard (zero compliance): alpha / h^2 vanishes
+void PhysicsWorld::solveBodyContacts(float h, float remaining) {
   const glm::mat3 zeroInertia(0.0f);
   const glm::vec3 gn = settings_.groundNormal;
-  for (RigidContact& c : bodyContacts_) {
-    c.lambda = 0.0f;
-    RigidBody& a = bodies_[c.a];
-    RigidBody* b = c.b == kGround ? nullptr : &bodies_[c.b];
+  for (ContactGroup& g : contactGroups_) {
+    g.solved = false;
+    RigidBody& a = bodies_[g.a];
+    RigidBody* b = g.b == kGround ? nullptr : &bodies_[g.b];
     if (!a.movable() && !(b && b->movable())) continue;
-    // A speculative contact that cannot have closed yet is skipped without evaluating it. Since
-    // it was last evaluated the sample's surface point moved at most sa + r tb, the anchor at
-    // most sb, and the normal turned at most tb, so the depth d = (p2 - p1) . n changed by at
-    // most the bound below; the 1e-5 m spare covers rounding in d, so a skip never hides a
-    // positive depth (the result is the same as evaluating it).
     const float sweptB = b ? b->sweptDistance : 0.0f, turnedB = b ? b->sweptAngle : 0.0f;
-    if (c.gap > 0.0f) {
-      float tb = turnedB - c.turnedB;
-      float sa = (a.sweptDistance - c.sweptA) + c.sampleRadius * tb;
-      float sb = sweptB - c.sweptB;
-      if (sa + sb + (c.gap + sa + sb) * tb + 1e-5f < c.gap) continue;
+    // The whole group is skipped when the bound of ContactGroup shows that no contact of it can
+    // have closed (the 1e-5 m spare covers rounding): the same result as evaluating them all.
+    if (g.minGap > 0.0f) {
+      const float tA = a.sweptAngle - g.turnA, tB = turnedB - g.turnB;
+      glm::vec3 moved = a.position - g.xA;
+      float bound = a.boundingRadius * tA;
+      if (b) {
+        moved -= b->position - g.xB;
+        bound += (glm::length(a.position - b->position) + a.boundingRadius) * tB;
+      }
+      if (glm::length(moved) + bound + 1e-5f < g.minGap) continue;
     }
-    glm::vec3 n = b ? b->orientation * c.normal : gn;
-    glm::vec3 p1 = a.toWorld(c.sampleLocal) - c.sampleRadius * n;
-    glm::vec3 p2 = b ? b->toWorld(c.anchor) : p1 - (glm::dot(gn, p1) - settings_.groundHeight) * gn;
-    float d = glm::dot(p2 - p1, n);
-    c.gap = -d;
-    c.sweptA = a.sweptDistance;
-    c.sweptB = sweptB;
-    c.turnedB = turnedB;
-    if (!(d > 0.0f)) continue;
-    glm::vec3 rA = p1 - a.position, rB = b ? p2 - b->position : glm::vec3(0.0f);
-    const glm::mat3& iA = inverseInertia_[c.a];
-    const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
-    c.vnBefore = glm::dot(n, pointVelocity(a, rA) - (b ? pointVelocity(*b, rB) : glm::vec3(0.0f)));
-    float wA = generalizedInverseMass(a, iA, rA, n);
-    float wB = b ? generalizedInverseMass(*b, iB, rB, n) : 0.0f;
-    if (!(wA + wB > 0.0f)) continue;
-    float lambda = d / (wA + wB);
-    applyPositionImpulse(a, iA, rA, lambda * n);
-    if (b) applyPositionImpulse(*b, iB, rB, -lambda * n);
-    c.lambda = lambda;
-    c.touched = true;
-    c.n = n;
-    c.rA = rA;
-    c.rB = rB;
-    // Static friction (section 3.5): undo the relative tangential motion of the contact points
-    // over the substep while the needed multiplier stays within the friction cone.
-    // The body point at rA now (R localA = rA, so no turn is needed) against where that body
-    // point was at the start of the substep.
-    glm::vec3 localA = glm::conjugate(a.orientation) * rA;
-    glm::vec3 movedA = (a.position + rA) - (a.previousPosition + a.previousOrientation * localA);
-    glm::vec3 movedB(0.0f);
-    if (b) {
-      glm::vec3 localB = glm::conjugate(b->orientation) * rB;
-      movedB = (b->position + rB) - (b->previousPosition + b->previousOrientation * localB);
+    g.xA = a.position;
+    g.turnA = a.sweptAngle;
+    if (b) g.xB = b->position;
+    g.turnB = turnedB;
+    float lowest = INFINITY;  // lower bound of every contact's gap at the pose just recorded
+    for (uint32_t ci = g.first; ci < g.end; ++ci) {
+      RigidContact& c = bodyContacts_[ci];
+      c.lambda = 0.0f;
+      const bool deforming = c.collider != kGround;
+      // A speculative contact that cannot have closed yet is skipped without evaluating it.
+      // Since it was last evaluated the sample's surface point moved at most sa + r tb, the
+      // anchor at most sb, and the normal turned at most tb, so the depth d = (p2 - p1) . n
+      // changed by at most the bound below; the 1e-5 m spare covers rounding in d, so a skip
+      // never hides a positive depth (the result is the same as evaluating it).
+      if (c.gap > 0.0f && !deforming) {
+        float tb = turnedB - c.turnedB;
+        float sa = (a.sweptDistance - c.sweptA) + c.sampleRadius * tb;
+        float sb = sweptB - c.sweptB;
+        float closure = sa + sb + (c.gap + sa + sb) * tb + 1e-5f;
+        if (closure < c.gap) {
+          lowest = std::min(lowest, c.gap - closure);
+          continue;
+        }
+      }
+      glm::vec3 n, p1, p2;
+      if (b) {
+        n = b->orientation * c.normal;
+        p1 = a.toWorld(c.sampleLocal) - c.sampleRadius * n;
+        p2 = b->toWorld(c.anchor);
+      } else if (deforming) {
+        // The deforming surface moves linearly to where it is at the end of the step.
+        n = c.normal;
+        p1 = a.toWorld(c.sampleLocal) - c.sampleRadius * n;
+        p2 = c.anchor - remaining * c.surfaceVelocity;
+      } else {
+        n = gn;
+        p1 = a.toWorld(c.sampleLocal) - c.sampleRadius * n;
+        p2 = p1 - (glm::dot(gn, p1) - settings_.groundHeight) * gn;
+      }
+      float d = glm::dot(p2 - p1, n);
+      c.gap = -d;
+      c.sweptA = a.sweptDistance;
+      c.sweptB = sweptB;
+      c.turnedB = turnedB;
+      if (!(d > 0.0f)) {
+        lowest = std::min(lowest, -d);
+        continue;
+      }
+      glm::vec3 rA = p1 - a.position, rB = b ? p2 - b->position : glm::vec3(0.0f);
+      const glm::mat3& iA = inverseInertia_[c.a];
+      const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
+      const glm::vec3 vB = b           ? pointVelocity(*b, rB)
+                           : deforming ? c.surfaceVelocity
+                                       : glm::vec3(0.0f);
+      c.vnBefore = glm::dot(n, pointVelocity(a, rA) - vB);
+      float wA = generalizedInverseMass(a, iA, rA, n);
+      float wB = b ? generalizedInverseMass(*b, iB, rB, n) : 0.0f;
+      if (!(wA + wB > 0.0f)) continue;
+      float lambda = d / (wA + wB);
+      applyPositionImpulse(a, iA, rA, lambda * n);
+      if (b) applyPositionImpulse(*b, iB, rB, -lambda * n);
+      c.lambda = lambda;
+      c.touched = true;
+      c.n = n;
+      c.rA = rA;
+      c.rB = rB;
+      g.solved = true;
+      // Static friction (section 3.5): undo the relative tangential motion of the contact points
+      // over the substep while the needed multiplier stays within the friction cone.
+      // The body point at rA now (R localA = rA, so no turn is needed) against where that body
+      // point was at the start of the substep (a deforming surface moved h v_surface).
+      glm::vec3 localA = glm::conjugate(a.orientation) * rA;
+      glm::vec3 movedA = (a.position + rA) - (a.previousPosition + a.previousOrientation * localA);
+      glm::vec3 movedB(0.0f);
+      if (b) {
+        glm::vec3 localB = glm::conjugate(b->orientation) * rB;
+        movedB = (b->position + rB) - (b->previousPosition + b->previousOrientation * localB);
+      } else if (deforming) {
+        movedB = h * c.surfaceVelocity;
+      }
+      glm::vec3 dp = movedA - movedB;
+      glm::vec3 dpt = dp - glm::dot(dp, n) * n;
+      float len = glm::length(dpt);
+      if (len <= 1e-9f) continue;
+      glm::vec3 t = dpt / len;
+      float wtA = generalizedInverseMass(a, iA, rA, t);
+      float wtB = b ? generalizedInverseMass(*b, iB, rB, t) : 0.0f;
+      float lambdaT = len / (wtA + wtB);
+      if (lambdaT < c.staticFriction * lambda) {
+        applyPositionImpulse(a, iA, rA, -lambdaT * t);
+        if (b) applyPositionImpulse(*b, iB, rB, lambdaT * t);
+      }
     }
-    glm::vec3 dp = movedA - movedB;
-    glm::vec3 dpt = dp - glm::dot(dp, n) * n;
-    float len = glm::length(dpt);
-    if (len <= 1e-9f) continue;
-    glm::vec3 t = dpt / len;
-    float wtA = generalizedInverseMass(a, iA, rA, t);
-    float wtB = b ? generalizedInverseMass(*b, iB, rB, t) : 0.0f;
-    float lambdaT = len / (wtA + wtB);
-    if (lambdaT < c.staticFriction * lambda) {
-      applyPositionImpulse(a, iA, rA, -lambdaT * t);
-      if (b) applyPositionImpulse(*b, iB, rB, lambdaT * t);
-    }
+    // A solve moved the bodies after earlier contacts were measured: evaluate it all next time.
+    g.minGap = g.solved || g.deforming ? 0.0f : lowest;
   }
 }
 
@@ -925,37 +1103,44 @@ void PhysicsWorld::updateBodyVelocities(float h) {
 void PhysicsWorld::solveBodyVelocities(float h) {
   const glm::mat3 zeroInertia(0.0f);
   const float restThreshold = 2.0f * glm::length(settings_.gravity) * h;
-  for (RigidContact& c : bodyContacts_) {
-    if (!(c.lambda > 0.0f)) continue;
-    RigidBody& a = bodies_[c.a];
-    RigidBody* b = c.b == kGround ? nullptr : &bodies_[c.b];
-    const glm::mat3& iA = inverseInertia_[c.a];
-    const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
-    auto effective = [&](glm::vec3 dir) {
-      return generalizedInverseMass(a, iA, c.rA, dir) +
-             (b ? generalizedInverseMass(*b, iB, c.rB, dir) : 0.0f);
-    };
-    auto apply = [&](glm::vec3 p) {
-      applyVelocityImpulse(a, iA, c.rA, p);
-      if (b) applyVelocityImpulse(*b, iB, c.rB, -p);
-    };
-    auto relative = [&] {
-      return pointVelocity(a, c.rA) - (b ? pointVelocity(*b, c.rB) : glm::vec3(0.0f));
-    };
-    const glm::vec3 n = c.n;
-    glm::vec3 v = relative();
-    glm::vec3 vt = v - glm::dot(n, v) * n;
-    float vtl = glm::length(vt);
-    if (vtl > 1e-9f) {
-      glm::vec3 t = vt / vtl;
-      float w = effective(t);
-      if (w > 0.0f) apply(-t * std::min(c.dynamicFriction * c.lambda / h, vtl / w));
+  for (const ContactGroup& g : contactGroups_) {
+    if (!g.solved) continue;
+    for (uint32_t ci = g.first; ci < g.end; ++ci) {
+      RigidContact& c = bodyContacts_[ci];
+      if (!(c.lambda > 0.0f)) continue;
+      RigidBody& a = bodies_[c.a];
+      RigidBody* b = c.b == kGround ? nullptr : &bodies_[c.b];
+      const glm::mat3& iA = inverseInertia_[c.a];
+      const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
+      auto effective = [&](glm::vec3 dir) {
+        return generalizedInverseMass(a, iA, c.rA, dir) +
+               (b ? generalizedInverseMass(*b, iB, c.rB, dir) : 0.0f);
+      };
+      auto apply = [&](glm::vec3 p) {
+        applyVelocityImpulse(a, iA, c.rA, p);
+        if (b) applyVelocityImpulse(*b, iB, c.rB, -p);
+      };
+      auto relative = [&] {
+        glm::vec3 vB = b                       ? pointVelocity(*b, c.rB)
+                       : c.collider != kGround ? c.surfaceVelocity
+                                               : glm::vec3(0.0f);
+        return pointVelocity(a, c.rA) - vB;
+      };
+      const glm::vec3 n = c.n;
+      glm::vec3 v = relative();
+      glm::vec3 vt = v - glm::dot(n, v) * n;
+      float vtl = glm::length(vt);
+      if (vtl > 1e-9f) {
+        glm::vec3 t = vt / vtl;
+        float w = effective(t);
+        if (w > 0.0f) apply(-t * std::min(c.dynamicFriction * c.lambda / h, vtl / w));
+      }
+      float e = std::abs(c.vnBefore) <= restThreshold ? 0.0f : c.restitution;
+      float vn = glm::dot(n, relative());
+      float dvn = -vn + std::max(-e * c.vnBefore, 0.0f);
+      float w = effective(n);
+      if (w > 0.0f && dvn != 0.0f) apply(n * (dvn / w));
     }
-    float e = std::abs(c.vnBefore) <= restThreshold ? 0.0f : c.restitution;
-    float vn = glm::dot(n, relative());
-    float dvn = -vn + std::max(-e * c.vnBefore, 0.0f);
-    float w = effective(n);
-    if (w > 0.0f && dvn != 0.0f) apply(n * (dvn / w));
   }
 }
 

@@ -184,6 +184,7 @@ class PhysicsWorld {
 
  private:
   struct RigidContact;
+  struct ContactGroup;
   struct ParticleContact;
   struct PlaneContact;
   struct ParticleHint;
@@ -192,7 +193,7 @@ class PhysicsWorld {
   void detectParticleContacts(float dt);
   void integrateBodies(float h);
   void refreshInverseInertia();
-  void solveBodyContacts(float h);
+  void solveBodyContacts(float h, float remaining);
   void solveParticleContacts(float h, float remaining);
   void updateBodyVelocities(float h);
   void solveBodyVelocities(float h);
@@ -205,6 +206,7 @@ class PhysicsWorld {
   std::vector<Cloth> cloths_;
   std::vector<DeformingCollider> colliders_;
   std::vector<RigidContact> bodyContacts_;
+  std::vector<ContactGroup> contactGroups_;
   std::vector<ParticleContact> particleContacts_;
   std::vector<PlaneContact> planeContacts_;
   std::vector<std::vector<ParticleHint>> particleHints_;
