@@ -519,7 +519,8 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     if (ib != kGround) g.xB = bodies_[ib].position;
     contactGroups_.push_back(g);
   };
-  auto sampleAgainst = [&](uint32_t ia, uint32_t ib, float margin, uint32_t reachableB) {
+  auto sampleAgainst = [&](uint32_t ia, uint32_t ib, float margin, uint32_t reachableB,
+                           uint32_t reachableA) {
     const RigidBody &a = bodies_[ia], &b = bodies_[ib];
     const Shape& shape = *b.shape;
     const glm::quat toB = glm::conjugate(b.orientation);
@@ -551,11 +552,17 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     c.staticFriction = combineFriction(a.staticFriction, b.staticFriction);
     c.dynamicFriction = combineFriction(a.dynamicFriction, b.dynamicFriction);
     c.restitution = std::max(a.restitution, b.restitution);
+    // Samples whose primitives can reach nothing of b are skipped (see samplePrimitives).
+    const bool masked = !a.samplePrimitives.empty() && reachableA != ~0u;
     const uint32_t sampleCount = uint32_t(a.samples.size());
     const size_t first = bodyContacts_.size();
     float minGap = INFINITY;
     for (uint32_t k = 0; k < sampleCount; ++k) {
       if (k % RigidBody::kSampleGroup == 0) {
+        if (masked && !(a.groupPrimitives[k / RigidBody::kSampleGroup] & reachableA)) {
+          k += RigidBody::kSampleGroup - 1;
+          continue;
+        }
         const Sphere& g = a.sampleGroups[k / RigidBody::kSampleGroup];
         glm::vec3 off = g.center - bCenterInA;
         float r = reachB + g.radius;
@@ -564,6 +571,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
           continue;
         }
       }
+      if (masked && !(a.samplePrimitives[k] & reachableA)) continue;
       const Sphere& s = a.samples[k];
       glm::vec3 off = s.center - bCenterInA;
       float r = reachB + s.radius;
@@ -609,6 +617,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     // under rounding, so the contacts found are the same as without it).
     uint32_t reachI = ~0u, reachJ = ~0u;
     if (primFirst[i] != UINT32_MAX && primFirst[j] != UINT32_MAX) {
+      static_assert(kSmallShape <= RigidBody::kMaskedPrimitives);
       reachI = reachJ = 0u;
       const uint32_t ci = uint32_t(bi.shape->primitives().size());
       const uint32_t cj = uint32_t(bj.shape->primitives().size());
@@ -626,8 +635,8 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       }
       if (reachI == 0u) continue;
     }
-    sampleAgainst(i, j, margin, reachJ);
-    sampleAgainst(j, i, margin, reachI);
+    sampleAgainst(i, j, margin, reachJ, reachI);
+    sampleAgainst(j, i, margin, reachI, reachJ);
   }
   // Bodies against deforming colliders: the samples of the body against the collider's exact
   // distance at the end of the step (its shape now), like a cloth particle; the solver moves the

@@ -148,6 +148,19 @@ RigidBody makeRigidBody(const RigidBodyDef& def) {
   b.previousOrientation = b.orientation;
 
   b.samples = collisionSamples(def.shape->mesh(), def.sampleSpacing, &b.cornerCount);
+  const std::vector<Primitive>& prims = def.shape->primitives();
+  if (prims.size() <= RigidBody::kMaskedPrimitives) {
+    for (const Sphere& s : b.samples) {
+      uint8_t mask = 0;
+      for (size_t p = 0; p < prims.size(); ++p) {
+        const Sphere& bs = prims[p].boundingSphere;
+        if (glm::length(s.center - bs.center) + s.radius <= bs.radius) mask |= uint8_t(1u << p);
+      }
+      // Rounding can leave a sample on a bounding sphere just outside it: then it is tested
+      // against everything (the mask only ever removes what cannot touch).
+      b.samplePrimitives.push_back(mask ? mask : uint8_t(0xff));
+    }
+  }
   for (Sphere& s : b.samples) s.center -= b.localCenter;
   Aabb box = def.shape->bounds();
   b.boxCenter = box.center() - b.localCenter;
@@ -163,6 +176,11 @@ RigidBody makeRigidBody(const RigidBodyDef& def) {
       g.radius =
           std::max(g.radius, glm::length(b.samples[i].center - g.center) + b.samples[i].radius);
     b.sampleGroups.push_back(g);
+    if (!b.samplePrimitives.empty()) {
+      uint8_t mask = 0;
+      for (size_t i = first; i < last; ++i) mask |= b.samplePrimitives[i];
+      b.groupPrimitives.push_back(mask);
+    }
   }
   return b;
 }

@@ -85,6 +85,14 @@ struct RigidBody {
   /// a narrow phase can reject a whole run with one test.
   std::vector<Sphere> sampleGroups;
   static constexpr uint32_t kSampleGroup = 8;  ///< Samples per entry of sampleGroups.
+  /// Shapes with at most this many primitives get samplePrimitives and groupPrimitives.
+  static constexpr uint32_t kMaskedPrimitives = 8;
+  /// Per sample, bit p set when the sample's sphere lies inside the bounding sphere of primitive
+  /// p: a sample can touch only what one of those can reach, so a narrow phase that knows which
+  /// primitives can reach the other body skips the rest (empty for larger shapes).
+  std::vector<uint8_t> samplePrimitives;
+  /// Per entry of sampleGroups, the union of its samples' samplePrimitives (empty likewise).
+  std::vector<uint8_t> groupPrimitives;
   glm::vec3 boxCenter{0.0f};      ///< Shape bounds centre relative to the centre of mass.
   glm::vec3 boxHalfExtent{0.0f};  ///< Half extent of the shape bounds (body axes).
   float boundingRadius = 0.0f;    ///< Radius about the centre of mass holding the solid.
