@@ -205,8 +205,9 @@ struct PhysicsWorld::RigidContact {
   glm::vec3 anchor{0.0f};  // b-local surface point, deforming world point at step end, or unused
   glm::vec3 normal{0.0f};  // b-local outward normal, or world (ground, deforming)
   glm::vec3 surfaceVelocity{0.0f};  // deforming only: the collider's surface velocity there
-  // Separation when last evaluated (<= 0: touching) and the bodies' swept bounds then.
-  float gap = 0.0f, sweptA = 0.0f, sweptB = 0.0f, turnedB = 0.0f;
+  // A lower bound of the separation at its group's snapshot (<= 0: touching), and one of the
+  // distance from b's centre of mass to the sample centre then (see ContactGroup).
+  float gap = 0.0f, reach = 0.0f;
   float staticFriction = 0.0f, dynamicFriction = 0.0f, restitution = 0.0f;
   // Substep state of the last position solve.
   glm::vec3 n{0.0f}, rA{0.0f}, rB{0.0f};
@@ -215,16 +216,22 @@ struct PhysicsWorld::RigidContact {
 };
 
 // The contacts [first, end) of one body against one other body, the ground or one deforming
-// collider (contiguous in bodyContacts_), with what lets a substep skip them all at once: every
-// contact's gap was at least minGap when the bodies were at xA, xB with turn bounds turnA, turnB
-// (their sweptAngle then). Since then a contact's depth d = -u_B . n_B + const (u_B: the sample
-// centre relative to b's centre in b's frame) changed by at most |du| + |u| tB <= |dxA - dxB| +
-// R_A tA + (|xA - xB| + R_A) tB, R_A the bounding radius of a: the bodies' relative motion, so a
-// pile falling together skips its speculative contacts. minGap <= 0: evaluate every substep.
+// collider (contiguous in bodyContacts_), and a snapshot that lets a substep skip contacts that
+// cannot have closed without evaluating them. A contact's depth is d = -u_B . n_B + const, u_B
+// the sample centre relative to b's centre of mass in b's frame (anchor . normal and the sample
+// radius are constant), so since the snapshot it changed by at most |du| + |u| tB <= M + (reach
+// + M) tB, where M = |dxA - dxB| + R_A tA bounds the motion of u (R_A: a's bounding radius) and
+// tA, tB bound the bodies' turns (their sweptAngle since then). That is the bodies' relative
+// motion: a pile falling together skips its speculative contacts, which a bound on each body's
+// own motion would not. Against the ground tB = 0 and M = |dxA| + R_A tA. When a visit solved
+// a contact, the bodies moved after some contacts were measured: carry and carryTurn add an
+// absolute bound on that motion (sweptDistance only grows) to the next visit's M and tB.
 struct PhysicsWorld::ContactGroup {
   uint32_t a = 0, b = kGround;
   uint32_t first = 0, end = 0;
-  float minGap = 0.0f, turnA = 0.0f, turnB = 0.0f;
+  float minGap = 0.0f;    // smallest contact gap bound at the snapshot (<= 0: evaluate)
+  float reachMax = 0.0f;  // largest contact reach at the snapshot
+  float turnA = 0.0f, turnB = 0.0f, carry = 0.0f, carryTurn = 0.0f;
   glm::vec3 xA{0.0f}, xB{0.0f};
   bool solved = false;     // a contact of it was solved in this substep
   bool deforming = false;  // against a deforming collider: its surface moves, never skipped
@@ -515,6 +522,8 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     g.first = uint32_t(first);
     g.end = uint32_t(bodyContacts_.size());
     g.minGap = minGap;
+    for (size_t k = first; k < bodyContacts_.size(); ++k)
+      g.reachMax = std::max(g.reachMax, bodyContacts_[k].reach);
     g.xA = bodies_[ia].position;
     if (ib != kGround) g.xB = bodies_[ib].position;
     contactGroups_.push_back(g);
@@ -590,6 +599,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       c.anchor = cp.point - b.localCenter;
       c.normal = cp.normal;
       c.gap = cp.distance - s.radius;
+      c.reach = glm::length(p - b.localCenter);
       minGap = std::min(minGap, c.gap);
       bodyContacts_.push_back(c);
     }
@@ -907,67 +917,52 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
     RigidBody& a = bodies_[g.a];
     RigidBody* b = g.b == kGround ? nullptr : &bodies_[g.b];
     if (!a.movable() && !(b && b->movable())) continue;
-    const float sweptB = b ? b->sweptDistance : 0.0f, turnedB = b ? b->sweptAngle : 0.0f;
-    // The whole group is skipped when the bound of ContactGroup shows that no contact of it can
-    // have closed (the 1e-5 m spare covers rounding): the same result as evaluating them all.
-    if (g.minGap > 0.0f) {
-      const float tA = a.sweptAngle - g.turnA, tB = turnedB - g.turnB;
-      glm::vec3 moved = a.position - g.xA;
-      float bound = a.boundingRadius * tA;
-      if (b) {
-        moved -= b->position - g.xB;
-        bound += (glm::length(a.position - b->position) + a.boundingRadius) * tB;
-      }
-      if (glm::length(moved) + bound + 1e-5f < g.minGap) continue;
-    }
-    g.xA = a.position;
-    g.turnA = a.sweptAngle;
-    if (b) g.xB = b->position;
-    g.turnB = turnedB;
-    float lowest = INFINITY;  // lower bound of every contact's gap at the pose just recorded
+    // The bound of ContactGroup since its snapshot; the whole group is skipped when it cannot
+    // have closed the smallest gap, each contact when it cannot have closed that contact's (the
+    // 1e-5 m spare covers rounding in d, so a skip never hides a positive depth: the result is
+    // the same as evaluating it).
+    glm::vec3 moved = a.position - g.xA;
+    if (b) moved -= b->position - g.xB;
+    const float tB = g.carryTurn + (b ? b->sweptAngle - g.turnB : 0.0f);
+    const float m = g.carry + glm::length(moved) + a.boundingRadius * (a.sweptAngle - g.turnA);
+    if (!g.deforming && g.minGap > 0.0f && m + (g.reachMax + m) * tB + 1e-5f < g.minGap) continue;
+    const float sweptA0 = a.sweptDistance, sweptB0 = b ? b->sweptDistance : 0.0f;
+    const float turnB0 = b ? b->sweptAngle : 0.0f;
+    float lowest = INFINITY, reachMax = 0.0f;
     for (uint32_t ci = g.first; ci < g.end; ++ci) {
       RigidContact& c = bodyContacts_[ci];
       c.lambda = 0.0f;
       const bool deforming = c.collider != kGround;
-      // A speculative contact that cannot have closed yet is skipped without evaluating it.
-      // Since it was last evaluated the sample's surface point moved at most sa + r tb, the
-      // anchor at most sb, and the normal turned at most tb, so the depth d = (p2 - p1) . n
-      // changed by at most the bound below; the 1e-5 m spare covers rounding in d, so a skip
-      // never hides a positive depth (the result is the same as evaluating it).
       if (c.gap > 0.0f && !deforming) {
-        float tb = turnedB - c.turnedB;
-        float sa = (a.sweptDistance - c.sweptA) + c.sampleRadius * tb;
-        float sb = sweptB - c.sweptB;
-        float closure = sa + sb + (c.gap + sa + sb) * tb + 1e-5f;
+        const float closure = m + (c.reach + m) * tB + 1e-5f;
         if (closure < c.gap) {
-          lowest = std::min(lowest, c.gap - closure);
+          c.gap -= closure;
+          c.reach += m;
+          lowest = std::min(lowest, c.gap);
+          reachMax = std::max(reachMax, c.reach);
           continue;
         }
       }
-      glm::vec3 n, p1, p2;
+      glm::vec3 n, p2;
+      const glm::vec3 centre = a.toWorld(c.sampleLocal);
       if (b) {
         n = b->orientation * c.normal;
-        p1 = a.toWorld(c.sampleLocal) - c.sampleRadius * n;
         p2 = b->toWorld(c.anchor);
+        c.reach = glm::length(centre - b->position);
       } else if (deforming) {
         // The deforming surface moves linearly to where it is at the end of the step.
         n = c.normal;
-        p1 = a.toWorld(c.sampleLocal) - c.sampleRadius * n;
         p2 = c.anchor - remaining * c.surfaceVelocity;
       } else {
         n = gn;
-        p1 = a.toWorld(c.sampleLocal) - c.sampleRadius * n;
-        p2 = p1 - (glm::dot(gn, p1) - settings_.groundHeight) * gn;
       }
+      const glm::vec3 p1 = centre - c.sampleRadius * n;
+      if (!b && !deforming) p2 = p1 - (glm::dot(gn, p1) - settings_.groundHeight) * gn;
       float d = glm::dot(p2 - p1, n);
       c.gap = -d;
-      c.sweptA = a.sweptDistance;
-      c.sweptB = sweptB;
-      c.turnedB = turnedB;
-      if (!(d > 0.0f)) {
-        lowest = std::min(lowest, -d);
-        continue;
-      }
+      lowest = std::min(lowest, c.gap);
+      reachMax = std::max(reachMax, c.reach);
+      if (!(d > 0.0f)) continue;
       glm::vec3 rA = p1 - a.position, rB = b ? p2 - b->position : glm::vec3(0.0f);
       const glm::mat3& iA = inverseInertia_[c.a];
       const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
@@ -1013,8 +1008,17 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
         if (b) applyPositionImpulse(*b, iB, rB, lambdaT * t);
       }
     }
-    // A solve moved the bodies after earlier contacts were measured: evaluate it all next time.
-    g.minGap = g.solved || g.deforming ? 0.0f : lowest;
+    g.xA = a.position;
+    g.turnA = a.sweptAngle;
+    if (b) {
+      g.xB = b->position;
+      g.turnB = b->sweptAngle;
+    }
+    g.carry =
+        g.solved ? (a.sweptDistance - sweptA0) + (b ? b->sweptDistance - sweptB0 : 0.0f) : 0.0f;
+    g.carryTurn = g.solved && b ? b->sweptAngle - turnB0 : 0.0f;
+    g.minGap = g.deforming ? 0.0f : lowest;
+    g.reachMax = reachMax;
   }
 }
 
