@@ -16,6 +16,7 @@
 #include <benchmark/benchmark.h>
 
 #include "../demos/scenes.h"
+#include "spheremesh/pair_query.h"
 
 #ifdef SPHEREMESH_HAVE_BULLET
 #include <BulletSoftBody/btSoftBodyHelpers.h>
@@ -95,6 +96,28 @@ void BM_RigidPile(benchmark::State& state) {
   for (auto _ : state) world.step();
   state.counters["contacts"] = world.stats().rigidContacts;
   state.counters["awake"] = world.stats().awakeBodies;
+  // What the pile looks like after the timed steps, so that speed-ups that change the contacts
+  // can be checked for penetration: the deepest overlap of any two bodies (exact primitive-pair
+  // distance) and of any body with the ground, in mm, and the mean height of the centres.
+  std::vector<sm::ShapeInstance> placed(n);
+  double deepestPair = 0.0, deepestGround = 0.0, height = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const sm::RigidBody& b = world.body({uint32_t(i)});
+    placed[i] = {b.shape.get(), {b.orientation, b.shapeToWorld(glm::vec3(0.0f)), 1.0f}};
+    for (const sm::Sphere& s : shape->mesh().spheres)
+      deepestGround = std::max(deepestGround, double(s.radius - b.shapeToWorld(s.center).y));
+    height += b.position.y / n;
+  }
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const sm::RigidBody &a = world.body({uint32_t(i)}), &b = world.body({uint32_t(j)});
+      if (glm::length(a.position - b.position) > a.boundingRadius + b.boundingRadius) continue;
+      if (auto d = sm::distance(placed[i], placed[j], 0.0f))
+        deepestPair = std::max(deepestPair, -double(d->pair.distance));
+    }
+  state.counters["deepest_pair_mm"] = 1e3 * deepestPair;
+  state.counters["deepest_ground_mm"] = 1e3 * deepestGround;
+  state.counters["mean_height_m"] = height;
 }
 BENCHMARK(BM_RigidPile)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(30);
 

@@ -156,6 +156,53 @@ bool nearestSmall(const Shape& shape, const uint32_t* candidates, uint32_t count
   return true;
 }
 
+// The closest approach of two round cones (a0, a1) and (b0, b1) where it lies inside both
+// segments (0 < s, t < 1), if it does. The gap f(s, t) = |c1(s) - c2(t)| - r1(s) - r2(t) of the
+// interpolated spheres is convex (a norm of an affine map minus an affine map), so its minimum
+// over the square is a stationary point inside or lies on an edge: an end sphere against the
+// other cone, which the callers cover with corner-sphere samples. Inside, with e the unit
+// direction of w = c1(s) - c2(t), the gradient vanishes where e . d1 = k1 and e . d2 = -k2 (d the
+// axes, k the radius slopes): e = x +- z m with x in the plane of d1, d2 from its 2x2 Gram
+// system and m = d1 x d2 / |d1 x d2|; then s d1 - t d2 - lambda e = b0 - a0 is a 3x3 linear
+// system (Cramer's rule), lambda = |w| > 0. Parallel axes have no isolated stationary point (the
+// minimum reaches an edge). The same closed form as the three-term candidates of pair_query.h's
+// minimax search, specialised to two cones in float.
+struct ConeWitness {
+  float s = 0.0f, t = 0.0f, gap = 0.0f;
+  glm::vec3 normal{0.0f};  // e: from the second cone toward the first
+};
+bool coneInteriorWitness(const Sphere& a0, const Sphere& a1, const Sphere& b0, const Sphere& b1,
+                         ConeWitness* out) {
+  const glm::vec3 d1 = a1.center - a0.center, d2 = b1.center - b0.center;
+  const float k1 = a1.radius - a0.radius, k2 = b1.radius - b0.radius;
+  const float g11 = glm::dot(d1, d1), g12 = glm::dot(d1, d2), g22 = glm::dot(d2, d2);
+  const glm::vec3 cr = glm::cross(d1, d2);
+  const float det = glm::dot(cr, cr);
+  if (!(det > 1e-8f * g11 * g22)) return false;
+  const float alpha = (g22 * k1 + g12 * k2) / det, beta = (-g11 * k2 - g12 * k1) / det;
+  const glm::vec3 x = alpha * d1 + beta * d2;
+  const float z2 = 1.0f - glm::dot(x, x);
+  if (!(z2 > 0.0f)) return false;
+  const glm::vec3 m = cr / std::sqrt(det);
+  const glm::vec3 r0 = b0.center - a0.center;
+  bool found = false;
+  for (float z : {std::sqrt(z2), -std::sqrt(z2)}) {
+    const glm::vec3 e = x + z * m;
+    const glm::vec3 d2e = glm::cross(d2, e);
+    const float d = glm::dot(d1, d2e);
+    if (!(std::abs(d) > 0.0f)) continue;
+    const float s = glm::dot(r0, d2e) / d;
+    const float t = -glm::dot(d1, glm::cross(r0, e)) / d;
+    const float lambda = -glm::dot(d1, glm::cross(d2, r0)) / d;
+    if (!(s > 0.0f && s < 1.0f && t > 0.0f && t < 1.0f && lambda > 0.0f)) continue;
+    const float gap = lambda - (a0.radius + s * k1) - (b0.radius + t * k2);
+    if (found && !(gap < out->gap)) continue;
+    *out = {s, t, gap, e};
+    found = true;
+  }
+  return found;
+}
+
 float combineFriction(float a, float b) {
   return std::sqrt(a * b);
 }
@@ -529,7 +576,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     contactGroups_.push_back(g);
   };
   auto sampleAgainst = [&](uint32_t ia, uint32_t ib, float margin, uint32_t reachableB,
-                           uint32_t reachableA) {
+                           uint32_t reachableA, bool cornersOnly, bool witnesses) {
     const RigidBody &a = bodies_[ia], &b = bodies_[ib];
     const Shape& shape = *b.shape;
     const glm::quat toB = glm::conjugate(b.orientation);
@@ -563,7 +610,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     c.restitution = std::max(a.restitution, b.restitution);
     // Samples whose primitives can reach nothing of b are skipped (see samplePrimitives).
     const bool masked = !a.samplePrimitives.empty() && reachableA != ~0u;
-    const uint32_t sampleCount = uint32_t(a.samples.size());
+    const uint32_t sampleCount = cornersOnly ? a.cornerCount : uint32_t(a.samples.size());
     const size_t first = bodyContacts_.size();
     float minGap = INFINITY;
     for (uint32_t k = 0; k < sampleCount; ++k) {
@@ -602,6 +649,45 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       c.reach = glm::length(p - b.localCenter);
       minGap = std::min(minGap, c.gap);
       bodyContacts_.push_back(c);
+    }
+    // Between shapes without triangles the interior samples of a's segments are replaced by the
+    // exact interior closest approach of each pair of cones (coneInteriorWitness); the corner
+    // spheres above, both ways, hold every closest approach on an edge of the pair's square.
+    // The witness becomes a sample: the interpolated sphere of a's cone at s, against b's cone.
+    if (witnesses) {
+      const std::vector<Primitive>& primsA = a.shape->primitives();
+      for (uint32_t pa = 0; pa < primsA.size(); ++pa) {
+        const Primitive& ca = primsA[pa];
+        if (ca.kind != PrimitiveKind::RoundCone || !(reachableA >> pa & 1u)) continue;
+        const Sphere la0{ca.corners[0].center - a.localCenter, ca.corners[0].radius};
+        const Sphere la1{ca.corners[1].center - a.localCenter, ca.corners[1].radius};
+        const Sphere a0{aToB * la0.center + aOriginInB, la0.radius};
+        const Sphere a1{aToB * la1.center + aOriginInB, la1.radius};
+        const Sphere& bsA = ca.boundingSphere;
+        const glm::vec3 bsAInB = aToB * (bsA.center - a.localCenter) + aOriginInB;
+        for (uint32_t k = 0; k < candidateCount; ++k) {
+          const Primitive& cb = prims[candidates[k]];
+          if (cb.kind != PrimitiveKind::RoundCone) continue;
+          const glm::vec3 q = cb.boundingSphere.center - bsAInB;
+          const float r = bsA.radius + cb.boundingSphere.radius + margin;
+          if (glm::dot(q, q) >= r * r) continue;
+          ConeWitness w;
+          if (!coneInteriorWitness(a0, a1, cb.corners[0], cb.corners[1], &w) || !(w.gap < margin))
+            continue;
+          const float rb =
+              cb.corners[0].radius + w.t * (cb.corners[1].radius - cb.corners[0].radius);
+          const glm::vec3 onB = cb.corners[0].center +
+                                w.t * (cb.corners[1].center - cb.corners[0].center) + rb * w.normal;
+          c.sampleLocal = la0.center + w.s * (la1.center - la0.center);
+          c.sampleRadius = la0.radius + w.s * (la1.radius - la0.radius);
+          c.anchor = onB - b.localCenter;
+          c.normal = w.normal;
+          c.gap = w.gap;
+          c.reach = glm::length(a0.center + w.s * (a1.center - a0.center) - b.localCenter);
+          minGap = std::min(minGap, c.gap);
+          bodyContacts_.push_back(c);
+        }
+      }
     }
     addGroup(ia, ib, first, minGap);
   };
@@ -645,8 +731,12 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       }
       if (reachI == 0u) continue;
     }
-    sampleAgainst(i, j, margin, reachJ, reachI);
-    sampleAgainst(j, i, margin, reachI, reachJ);
+    // Shapes of spheres and cones only (small ones): corner spheres both ways plus the exact
+    // interior witnesses of cone pairs, instead of every sample both ways.
+    const bool exact =
+        reachI != ~0u && bi.shape->mesh().triangles.empty() && bj.shape->mesh().triangles.empty();
+    sampleAgainst(i, j, margin, reachJ, reachI, exact, exact);
+    sampleAgainst(j, i, margin, reachI, reachJ, exact, false);
   }
   // Bodies against deforming colliders: the samples of the body against the collider's exact
   // distance at the end of the step (its shape now), like a cloth particle; the solver moves the
