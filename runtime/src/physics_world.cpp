@@ -171,20 +171,28 @@ struct ConeWitness {
   float s = 0.0f, t = 0.0f, gap = 0.0f;
   glm::vec3 normal{0.0f};  // e: from the second cone toward the first
 };
+// Only gaps below @p limit are looked for: the distance between the axes' lines minus the
+// largest radii bounds every gap from below, which rejects most pairs for a dot product (with a
+// 1e-5 m spare against rounding, so it never rejects a pair that would give a contact).
 bool coneInteriorWitness(const Sphere& a0, const Sphere& a1, const Sphere& b0, const Sphere& b1,
-                         ConeWitness* out) {
+                         float limit, ConeWitness* out) {
   const glm::vec3 d1 = a1.center - a0.center, d2 = b1.center - b0.center;
-  const float k1 = a1.radius - a0.radius, k2 = b1.radius - b0.radius;
-  const float g11 = glm::dot(d1, d1), g12 = glm::dot(d1, d2), g22 = glm::dot(d2, d2);
   const glm::vec3 cr = glm::cross(d1, d2);
   const float det = glm::dot(cr, cr);
+  const float g11 = glm::dot(d1, d1), g22 = glm::dot(d2, d2);
   if (!(det > 1e-8f * g11 * g22)) return false;
+  const glm::vec3 r0 = b0.center - a0.center;
+  const float reach =
+      limit + std::max(a0.radius, a1.radius) + std::max(b0.radius, b1.radius) + 1e-5f;
+  const float across = glm::dot(r0, cr);  // line distance times sqrt(det)
+  if (across * across >= reach * reach * det) return false;
+  const float k1 = a1.radius - a0.radius, k2 = b1.radius - b0.radius;
+  const float g12 = glm::dot(d1, d2);
   const float alpha = (g22 * k1 + g12 * k2) / det, beta = (-g11 * k2 - g12 * k1) / det;
   const glm::vec3 x = alpha * d1 + beta * d2;
   const float z2 = 1.0f - glm::dot(x, x);
   if (!(z2 > 0.0f)) return false;
   const glm::vec3 m = cr / std::sqrt(det);
-  const glm::vec3 r0 = b0.center - a0.center;
   bool found = false;
   for (float z : {std::sqrt(z2), -std::sqrt(z2)}) {
     const glm::vec3 e = x + z * m;
@@ -540,7 +548,19 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       pairs.push_back(std::minmax(i, j));
     }
   }
-  std::sort(pairs.begin(), pairs.end());
+  // In (i, j) order, so that contacts do not depend on the sweep: a counting sort on i, then
+  // each (short) run by j; the same order as sorting the pairs, for less.
+  {
+    std::vector<uint32_t> start(n + 1, 0);
+    for (const auto& p : pairs) ++start[p.first + 1];
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    std::vector<std::pair<uint32_t, uint32_t>> sorted(pairs.size());
+    for (const auto& p : pairs) sorted[fill[p.first]++] = p;
+    for (size_t i = 0; i < n; ++i)
+      std::sort(sorted.begin() + start[i], sorted.begin() + start[i + 1]);
+    pairs.swap(sorted);
+  }
   stats_.bodyPairs = uint32_t(pairs.size());
 
   // World bounding spheres of the primitives of every small shape, for the exact pair cull
@@ -672,7 +692,8 @@ void PhysicsWorld::detectBodyContacts(float dt) {
           const float r = bsA.radius + cb.boundingSphere.radius + margin;
           if (glm::dot(q, q) >= r * r) continue;
           ConeWitness w;
-          if (!coneInteriorWitness(a0, a1, cb.corners[0], cb.corners[1], &w) || !(w.gap < margin))
+          if (!coneInteriorWitness(a0, a1, cb.corners[0], cb.corners[1], margin, &w) ||
+              !(w.gap < margin))
             continue;
           const float rb =
               cb.corners[0].radius + w.t * (cb.corners[1].radius - cb.corners[0].radius);
