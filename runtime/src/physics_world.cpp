@@ -545,6 +545,17 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       const RigidBody &bi = bodies_[i], &bj = bodies_[j];
       if (!active(bi) && !active(bj)) continue;
       if (bi.type != RigidBodyType::Dynamic && bj.type != RigidBodyType::Dynamic) continue;
+      // The bounding-sphere cull of the pair loop below, done here when neither body sleeps
+      // (such a pair can wake nothing there, so dropping it now changes nothing but the sort).
+      auto sleeping = [](const RigidBody& b) {
+        return b.type == RigidBodyType::Dynamic && !b.awake;
+      };
+      if (!sleeping(bi) && !sleeping(bj)) {
+        const float margin = settings_.contactMargin + travel[i] + travel[j];
+        const glm::vec3 gap = bj.position - bi.position;
+        const float reach = bi.boundingRadius + bj.boundingRadius + margin;
+        if (glm::dot(gap, gap) >= reach * reach) continue;
+      }
       pairs.push_back(std::minmax(i, j));
     }
   }
