@@ -500,7 +500,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
   bodyContacts_.clear();
   const size_t n = bodies_.size();
   for (RigidBody& b : bodies_) b.sweptDistance = b.sweptAngle = 0.0f;
-  // Broad phase: sort and sweep along x over boxes grown by each body's travel in this step.
+  // Broad phase: sort and sweep over boxes grown by each body's travel in this step.
   std::vector<Aabb> boxes(n);
   std::vector<float> travel(n, 0.0f);
   for (size_t i = 0; i < n; ++i) {
@@ -523,10 +523,25 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       }
     }
   }
+  // Swept along the axis where the box centres spread most (fewest boxes overlap along it);
+  // the pairs are put in a fixed order below, so the axis changes the work, not the result.
+  int axis = 0;
+  {
+    glm::dvec3 sum(0.0), sum2(0.0);
+    for (const Aabb& box : boxes) {
+      const glm::dvec3 c(box.center());
+      sum += c;
+      sum2 += c * c;
+    }
+    const glm::dvec3 spread = sum2 - sum * sum / double(std::max<size_t>(n, 1));
+    axis = spread.y > spread.x ? 1 : 0;
+    if (spread.z > spread[axis]) axis = 2;
+  }
   std::vector<uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
   std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-    return boxes[a].min.x < boxes[b].min.x || (boxes[a].min.x == boxes[b].min.x && a < b);
+    return boxes[a].min[axis] < boxes[b].min[axis] ||
+           (boxes[a].min[axis] == boxes[b].min[axis] && a < b);
   });
   auto active = [&](const RigidBody& b) {
     return (b.type == RigidBodyType::Dynamic && b.awake) ||
@@ -537,10 +552,11 @@ void PhysicsWorld::detectBodyContacts(float dt) {
   std::vector<std::pair<uint32_t, uint32_t>> pairs;
   for (size_t k = 0; k < n; ++k) {
     uint32_t i = order[k];
-    for (size_t m = k + 1; m < n && boxes[order[m]].min.x <= boxes[i].max.x; ++m) {
+    for (size_t m = k + 1; m < n && boxes[order[m]].min[axis] <= boxes[i].max[axis]; ++m) {
       uint32_t j = order[m];
       const Aabb &a = boxes[i], &b = boxes[j];
-      if (a.min.y > b.max.y || b.min.y > a.max.y || a.min.z > b.max.z || b.min.z > a.max.z)
+      if (a.min.x > b.max.x || b.min.x > a.max.x || a.min.y > b.max.y || b.min.y > a.max.y ||
+          a.min.z > b.max.z || b.min.z > a.max.z)
         continue;
       const RigidBody &bi = bodies_[i], &bj = bodies_[j];
       if (!active(bi) && !active(bj)) continue;
@@ -607,7 +623,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     contactGroups_.push_back(g);
   };
   auto sampleAgainst = [&](uint32_t ia, uint32_t ib, float margin, uint32_t reachableB,
-                           uint32_t reachableA, bool cornersOnly, bool witnesses) {
+                           uint32_t reachableA, bool cornersOnly, uint64_t witnessPairs) {
     const RigidBody &a = bodies_[ia], &b = bodies_[ib];
     const Shape& shape = *b.shape;
     const glm::quat toB = glm::conjugate(b.orientation);
@@ -685,40 +701,36 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     // exact interior closest approach of each pair of cones (coneInteriorWitness); the corner
     // spheres above, both ways, hold every closest approach on an edge of the pair's square.
     // The witness becomes a sample: the interpolated sphere of a's cone at s, against b's cone.
-    if (witnesses) {
-      const std::vector<Primitive>& primsA = a.shape->primitives();
-      for (uint32_t pa = 0; pa < primsA.size(); ++pa) {
-        const Primitive& ca = primsA[pa];
-        if (ca.kind != PrimitiveKind::RoundCone || !(reachableA >> pa & 1u)) continue;
-        const Sphere la0{ca.corners[0].center - a.localCenter, ca.corners[0].radius};
-        const Sphere la1{ca.corners[1].center - a.localCenter, ca.corners[1].radius};
-        const Sphere a0{aToB * la0.center + aOriginInB, la0.radius};
-        const Sphere a1{aToB * la1.center + aOriginInB, la1.radius};
-        const Sphere& bsA = ca.boundingSphere;
-        const glm::vec3 bsAInB = aToB * (bsA.center - a.localCenter) + aOriginInB;
-        for (uint32_t k = 0; k < candidateCount; ++k) {
-          const Primitive& cb = prims[candidates[k]];
-          if (cb.kind != PrimitiveKind::RoundCone) continue;
-          const glm::vec3 q = cb.boundingSphere.center - bsAInB;
-          const float r = bsA.radius + cb.boundingSphere.radius + margin;
-          if (glm::dot(q, q) >= r * r) continue;
-          ConeWitness w;
-          if (!coneInteriorWitness(a0, a1, cb.corners[0], cb.corners[1], margin, &w) ||
-              !(w.gap < margin))
-            continue;
-          const float rb =
-              cb.corners[0].radius + w.t * (cb.corners[1].radius - cb.corners[0].radius);
-          const glm::vec3 onB = cb.corners[0].center +
-                                w.t * (cb.corners[1].center - cb.corners[0].center) + rb * w.normal;
-          c.sampleLocal = la0.center + w.s * (la1.center - la0.center);
-          c.sampleRadius = la0.radius + w.s * (la1.radius - la0.radius);
-          c.anchor = onB - b.localCenter;
-          c.normal = w.normal;
-          c.gap = w.gap;
-          c.reach = glm::length(a0.center + w.s * (a1.center - a0.center) - b.localCenter);
-          minGap = std::min(minGap, c.gap);
-          bodyContacts_.push_back(c);
-        }
+    // witnessPairs: bit 8 pa + pb for each pair of primitives whose bounding spheres come
+    // within the margin (from the pair cull; no witness outside them can be within it).
+    for (uint32_t pa = 0; witnessPairs != 0 && pa < RigidBody::kMaskedPrimitives; ++pa) {
+      const uint32_t row = uint32_t(witnessPairs >> (8 * pa)) & 0xffu;
+      if (row == 0u) continue;
+      const Primitive& ca = a.shape->primitives()[pa];
+      if (ca.kind != PrimitiveKind::RoundCone) continue;
+      const Sphere la0{ca.corners[0].center - a.localCenter, ca.corners[0].radius};
+      const Sphere la1{ca.corners[1].center - a.localCenter, ca.corners[1].radius};
+      const Sphere a0{aToB * la0.center + aOriginInB, la0.radius};
+      const Sphere a1{aToB * la1.center + aOriginInB, la1.radius};
+      for (uint32_t pb = 0; pb < RigidBody::kMaskedPrimitives; ++pb) {
+        if (!(row >> pb & 1u)) continue;
+        const Primitive& cb = prims[pb];
+        if (cb.kind != PrimitiveKind::RoundCone) continue;
+        ConeWitness w;
+        if (!coneInteriorWitness(a0, a1, cb.corners[0], cb.corners[1], margin, &w) ||
+            !(w.gap < margin))
+          continue;
+        const float rb = cb.corners[0].radius + w.t * (cb.corners[1].radius - cb.corners[0].radius);
+        const glm::vec3 onB = cb.corners[0].center +
+                              w.t * (cb.corners[1].center - cb.corners[0].center) + rb * w.normal;
+        c.sampleLocal = la0.center + w.s * (la1.center - la0.center);
+        c.sampleRadius = la0.radius + w.s * (la1.radius - la0.radius);
+        c.anchor = onB - b.localCenter;
+        c.normal = w.normal;
+        c.gap = w.gap;
+        c.reach = glm::length(a0.center + w.s * (a1.center - a0.center) - b.localCenter);
+        minGap = std::min(minGap, c.gap);
+        bodyContacts_.push_back(c);
       }
     }
     addGroup(ia, ib, first, minGap);
@@ -744,6 +756,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     // some primitive of the other side can reach (the 1e-5 m spare keeps the cull conservative
     // under rounding, so the contacts found are the same as without it).
     uint32_t reachI = ~0u, reachJ = ~0u;
+    uint64_t pairsIJ = 0;  // bit 8 p + q: primitive p of i and q of j within reach
     if (primFirst[i] != UINT32_MAX && primFirst[j] != UINT32_MAX) {
       static_assert(kSmallShape <= RigidBody::kMaskedPrimitives);
       reachI = reachJ = 0u;
@@ -758,6 +771,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
           if (glm::dot(d, d) < r * r) {
             reachI |= 1u << p;
             reachJ |= 1u << q;
+            pairsIJ |= uint64_t(1) << (8 * p + q);
           }
         }
       }
@@ -767,8 +781,8 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     // interior witnesses of cone pairs, instead of every sample both ways.
     const bool exact =
         reachI != ~0u && bi.shape->mesh().triangles.empty() && bj.shape->mesh().triangles.empty();
-    sampleAgainst(i, j, margin, reachJ, reachI, exact, exact);
-    sampleAgainst(j, i, margin, reachI, reachJ, exact, false);
+    sampleAgainst(i, j, margin, reachJ, reachI, exact, exact ? pairsIJ : 0);
+    sampleAgainst(j, i, margin, reachI, reachJ, exact, 0);
   }
   // Bodies against deforming colliders: the samples of the body against the collider's exact
   // distance at the end of the step (its shape now), like a cloth particle; the solver moves the

@@ -9,17 +9,25 @@
 ///
 /// Narrow phase (until a shared contact-manifold API exists): contacts are found once per step
 /// with a speculative margin and re-evaluated in every substep against the tangent plane found
-/// at detection, moving with the body (Müller et al. 2020, section 3.5). A body contact is
-/// skipped in a substep when a bound on both bodies' motion since it was last evaluated shows
-/// its gap cannot have closed (the same result as evaluating it, for less).
+/// at detection, moving with the body (Müller et al. 2020, section 3.5). The contacts of one
+/// body against one other thing form a group; a substep skips a contact, or a whole group, when
+/// a bound on the two bodies' relative motion since it was last evaluated shows its gap cannot
+/// have closed (the same result as evaluating it, for less).
 ///  - Body vs ground plane: the body's sphere-mesh spheres. The solid is the union of the convex
 ///    hulls of its corner spheres, so its support point along -n is at a corner sphere: testing
 ///    every corner sphere is exact and gives the whole manifold of a resting face.
-///  - Body vs body (and vs static scenery): the collision spheres of each (its spheres plus
-///    interpolated spheres sampled along segments and over triangles, RigidBody::samples)
+///  - Body vs body, both small shapes of spheres and round cones only (no triangles): each
+///    body's corner spheres against the other's exact signed distance, plus, per pair of cones,
+///    their exact closest approach where it lies inside both axes (closed form). The gap of the
+///    pair is convex over the two axis parameters, so these cover every pair's minimum: exact.
+///  - Body vs body otherwise (and vs static scenery): the collision spheres of each (its spheres
+///    plus interpolated spheres sampled along segments and over triangles, RigidBody::samples)
 ///    against the other's exact signed distance, both ways. Sampling misses at most the valley
 ///    depth between neighbouring samples (3% of the local radius at the default spacing) in
 ///    edge-on-edge contacts; face contacts are exact.
+///  - Body vs deforming collider: the body's collision spheres against the collider's exact
+///    distance at the end of the step; in each substep the tangent plane is moved back along the
+///    collider's surface velocity there, which also drives friction and restitution.
 ///  - Cloth particle (a sphere of the cloth thickness) vs any body or deforming collider: the
 ///    exact distance and normal of the nearest primitive, searched among candidates gathered once
 ///    per step for each run of 8 particles; against the ground and static bodies the contact is
@@ -86,12 +94,13 @@ struct ColliderId {
   bool valid() const { return index != UINT32_MAX; }
 };
 
-/// A kinematic deforming sphere-mesh collider: pushes cloth, moves by its animation only.
+/// A kinematic deforming sphere-mesh collider: pushes cloth and dynamic bodies with the velocity
+/// of its surface, moves by its animation only.
 struct DeformingColliderDef {
   std::shared_ptr<const DeformingShape> animation;  ///< Required.
   double timeOffset = 0.0;                          ///< Animation time at world time 0, s.
-  float staticFriction = 0.6f;                      ///< Coefficient, combined with the cloth's.
-  float dynamicFriction = 0.4f;                     ///< Coefficient, combined with the cloth's.
+  float staticFriction = 0.6f;   ///< Coefficient, combined with the cloth's or the body's.
+  float dynamicFriction = 0.4f;  ///< Coefficient, combined with the cloth's or the body's.
 };
 
 /// A deforming collider owned by a PhysicsWorld.
