@@ -102,7 +102,7 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
   BuildSettings b = build;
   b.maxError = -1.0;
   if (b.targetSpheres == 0) b.targetSpheres = 64;
-  const detail::Target target =
+  detail::Target target =
       detail::makeTarget(mesh, settings.meshSamples, settings.boundarySamples, settings.seed);
   detail::SearchOptions so;
   so.targetSpheres = b.targetSpheres;
@@ -163,6 +163,11 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
     }
     rep.startSpheres = m.spheres.size();
     trace("sqem builds and checks", t0);
+    // The topology search tries many moves, each refitted: it runs on half the samples (its
+    // verdicts are checked below on the dense check measure); the collapse, whose ranking of
+    // pairs decides the structure, and the final fit use them all.
+    detail::Target coarse = detail::makeTarget(mesh, settings.meshSamples / 2,
+                                               settings.boundarySamples / 2, settings.seed);
     detail::collapseMeasured(target, m, so, nullptr);
     trace("measured collapse", t0, &target, &m, &mesh);
     rep.collapses = rep.startSpheres - m.spheres.size();
@@ -174,16 +179,26 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
     rep.keptSqem = true;
     auto consider = [&](const detail::Model& model) {
       const SphereMesh candidate = detail::toSphereMesh(model);
-      const AssessmentResult q = measure(mesh, candidate, settings.checkSamples, settings.seed);
+      AssessmentResult q = measure(mesh, candidate, settings.checkSamples, settings.seed);
+      q.sphereMeshToMesh.maxPercent =
+          std::max(q.sphereMeshToMesh.maxPercent,
+                   float(100.0 * detail::partwiseMaxDistance(target, model, 16, settings.seed + 5) /
+                         target.diagonal));
       if (worst(q) < worst(bestQ)) best = candidate, bestQ = q, rep.keptSqem = false;
     };
     consider(m);
+    // The collapse's sparse samples miss spots that a dense measure finds; add the worst of
+    // those (an active set for the max), and again before the final fit.
+    const size_t dense = 10 * settings.meshSamples, keep = settings.meshSamples / 10;
+    detail::addWorstPoints(target, m, dense, keep, settings.seed + 7777);
+    detail::addWorstPoints(coarse, m, dense, keep, settings.seed + 7777);
     detail::TopologyOptions to;
     if (settings.timeBudgetMs > 0.0)
       to.timeBudgetMs = std::max(1.0, settings.timeBudgetMs * 0.85 - msSince(t0));
-    rep.connectivityMoves = size_t(detail::refineTopology(target, m, to));
+    rep.connectivityMoves = size_t(detail::refineTopology(coarse, m, to));
     trace("topology search", t0, &target, &m, &mesh);
     consider(m);
+    detail::addWorstPoints(target, m, dense, keep, settings.seed + 7778);
     detail::fitModel(target, m, finalFit());
     trace("final fit", t0, &target, &m, &mesh);
     consider(m);

@@ -59,7 +59,40 @@ ElemHit coneHit(const ElemGeom& g, int k, int a, int b, const dvec3& p) {
 
 constexpr int kEnds[3][2] = {{0, 1}, {1, 2}, {2, 0}};
 
+// coneHit's distance alone: |p - c(t)| from |q|^2, x and t without forming the vectors.
+double coneDistance(const ElemGeom& g, int k, int a, int b, const dvec3& p) {
+  const double L = g.length[k];
+  if (L == 0.0) return glm::length(p - g.c[g.big[k]]) - g.r[g.big[k]];
+  const dvec3 q = p - g.c[a];
+  const double x = glm::dot(q, g.axis[k]), qq = glm::dot(q, q);
+  const double y = std::sqrt(std::max(0.0, qq - x * x));
+  const double t = std::clamp((x + y * g.slope[k]) / L, 0.0, 1.0);
+  const double tl = t * L;
+  return std::sqrt(std::max(0.0, qq - 2.0 * tl * x + tl * tl)) - (g.r[a] + t * (g.r[b] - g.r[a]));
+}
+
 }  // namespace
+
+double elemDistance(const ElemGeom& g, const dvec3& p) {
+  if (g.n == 1) return glm::length(p - g.c[0]) - g.r[0];
+  if (g.n == 2) return coneDistance(g, 0, 0, 1, p);
+  bool use[3] = {true, true, true};
+  if (g.plane) {
+    const dvec3 q = p - g.c[0];
+    const double h = glm::dot(g.m, q);
+    const dvec3& n = h >= 0.0 ? g.nPlus : g.nMinus;
+    const double lambda = std::abs(h) / g.sinPlane;
+    const dvec3 x = q - lambda * n;
+    const double w1 = glm::dot(g.dual1, x), w2 = glm::dot(g.dual2, x), w0 = 1.0 - w1 - w2;
+    if (w0 >= 0.0 && w1 >= 0.0 && w2 >= 0.0)
+      return lambda - (w0 * g.r[0] + w1 * g.r[1] + w2 * g.r[2]);
+    use[0] = w2 < 0.0, use[1] = w0 < 0.0, use[2] = w1 < 0.0;
+  }
+  double best = INFINITY;
+  for (int k = 0; k < 3; ++k)
+    if (use[k]) best = std::min(best, coneDistance(g, k, kEnds[k][0], kEnds[k][1], p));
+  return best;
+}
 
 void cleanElems(std::vector<Elem>& elems) {
   for (Elem& e : elems) {
@@ -266,9 +299,33 @@ Target makeTarget(const TriangleMesh& mesh, size_t samples, size_t boundarySampl
   return t;
 }
 
+size_t addWorstPoints(Target& target, const Model& input, size_t dense, size_t keep,
+                      uint64_t seed) {
+  const Model model = canonicalModel(input);
+  std::vector<ElemGeom> geoms;
+  for (const Elem& e : model.elems) geoms.push_back(makeGeom(model.spheres, e));
+  if (geoms.empty() || keep == 0) return 0;
+  std::vector<std::pair<double, size_t>> worst;  // |signed distance|, sample index
+  const std::vector<SurfacePoint> samples = sampleTriangleMesh(*target.mesh, dense, seed);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const dvec3 p(samples[i].position);
+    double best = INFINITY;
+    for (const ElemGeom& g : geoms) {
+      if (glm::length(p - g.bc) - g.br >= best) continue;
+      best = std::min(best, elemDistance(g, p));
+    }
+    worst.push_back({std::abs(best), i});
+  }
+  const size_t n = std::min(keep, worst.size());
+  std::partial_sort(worst.begin(), worst.begin() + n, worst.end(),
+                    [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (size_t k = 0; k < n; ++k) target.points.push_back(dvec3(samples[worst[k].second].position));
+  return n;
+}
+
 std::vector<BoundarySample> sampleParts(const std::vector<ElemGeom>& geoms,
                                         const std::vector<ElemGeom>& others, size_t count,
-                                        uint64_t seed, double tolerance) {
+                                        uint64_t seed, double tolerance, int perPart) {
   // The boundary of the union is covered by the surfaces of its parts: the distinct corner
   // spheres, the lateral surfaces of the distinct edge cones and the tangent triangles of the
   // wedges (the decomposition of the runtime's sampleBoundary, done here on the optimiser's
@@ -319,12 +376,7 @@ std::vector<BoundarySample> sampleParts(const std::vector<ElemGeom>& geoms,
     }
     return false;
   };
-  for (size_t tries = 0; tries < 20 * count && out.size() < count; ++tries) {
-    const double pick = rng.uniform() * total;
-    const size_t i = std::min(
-        parts.size() - 1,
-        size_t(std::upper_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin()));
-    const Part& part = parts[i];
+  auto draw = [&](const Part& part) {
     const ElemGeom& g = geoms[part.elem];
     BoundarySample b;
     b.elem = part.elem;
@@ -354,8 +406,16 @@ std::vector<BoundarySample> sampleParts(const std::vector<ElemGeom>& geoms,
       b.n = part.kind == 2 ? g.nPlus : g.nMinus;
     }
     const dvec3 x = boundaryPosition(geoms, b);
-    if (hidden(x, geoms) || hidden(x, others)) continue;
-    out.push_back(b);
+    if (!hidden(x, geoms) && !hidden(x, others)) out.push_back(b);
+  };
+  for (const Part& part : parts)
+    for (int k = 0; k < perPart; ++k) draw(part);
+  for (size_t tries = 0; tries < 20 * count && out.size() < count; ++tries) {
+    const double pick = rng.uniform() * total;
+    const size_t i = std::min(
+        parts.size() - 1,
+        size_t(std::upper_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin()));
+    draw(parts[i]);
   }
   return out;
 }
@@ -366,8 +426,23 @@ std::vector<BoundarySample> sampleModelBoundary(const Model& model, size_t count
   for (const Elem& e : model.elems) geoms.push_back(makeGeom(model.spheres, e));
   dvec3 lo(INFINITY), hi(-INFINITY);
   for (const ElemGeom& g : geoms) lo = glm::min(lo, g.bc - g.br), hi = glm::max(hi, g.bc + g.br);
-  const double tol = geoms.empty() ? 0.0 : 1e-6 * glm::length(hi - lo);
+  const double tol = geoms.empty() ? 0.0 : 1e-5 * glm::length(hi - lo);
   return sampleParts(geoms, {}, count, seed, tol);
+}
+
+double partwiseMaxDistance(const Target& target, const Model& input, int perPart, uint64_t seed) {
+  const Model model = canonicalModel(input);
+  std::vector<ElemGeom> geoms;
+  for (const Elem& e : model.elems) geoms.push_back(makeGeom(model.spheres, e));
+  if (geoms.empty()) return 0.0;
+  dvec3 lo(INFINITY), hi(-INFINITY);
+  for (const ElemGeom& g : geoms) lo = glm::min(lo, g.bc - g.br), hi = glm::max(hi, g.bc + g.br);
+  double worst = 0.0;
+  for (const BoundarySample& b :
+       sampleParts(geoms, {}, 0, seed, 1e-5 * glm::length(hi - lo), perPart))
+    worst =
+        std::max(worst, double(target.distance.distance(glm::vec3(boundaryPosition(geoms, b)))));
+  return worst;
 }
 
 Model canonicalModel(const Model& model) {

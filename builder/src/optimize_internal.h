@@ -74,10 +74,9 @@ struct ElemHit {
 
 // Exact signed distance and weights for @p p.
 ElemHit closestOnElem(const ElemGeom& g, const glm::dvec3& p);
-// Signed distance only.
-inline double elemDistance(const ElemGeom& g, const glm::dvec3& p) {
-  return closestOnElem(g, p).d;
-}
+// Signed distance only (the same value as closestOnElem(g, p).d, without the weights and the
+// direction: the search's inner loops need nothing else, and it is their hot spot).
+double elemDistance(const ElemGeom& g, const glm::dvec3& p);
 
 // A boundary sample that moves with the spheres: the point c(w) + r(w) n of element `elem`.
 struct BoundarySample {
@@ -102,12 +101,23 @@ struct Target {
 // Builds the target: every vertex plus @p samples area-uniform points.
 Target makeTarget(const TriangleMesh& mesh, size_t samples, size_t boundarySamples, uint64_t seed);
 
+// Adds to the target's points the @p keep mesh points farthest from @p model's solid (absolute
+// signed distance) among @p dense fresh area-uniform samples: the inner samples then see the
+// spots that a dense measure finds and a sparse one misses (an active set for the max).
+size_t addWorstPoints(Target& target, const Model& model, size_t dense, size_t keep, uint64_t seed);
+
 // Area-uniform samples of the boundary of the union of @p geoms: points on the parts' surfaces
 // (corner spheres, edge-cone sides, tangent triangles) that neither those elements nor @p others
-// hold deeper than @p tolerance; at most @p count, from at most 20 x count candidates.
+// hold deeper than @p tolerance; at most @p count, from at most 20 x count candidates, after
+// @p perPart draws on every part whatever its area (those are not area-uniform).
 std::vector<BoundarySample> sampleParts(const std::vector<ElemGeom>& geoms,
                                         const std::vector<ElemGeom>& others, size_t count,
-                                        uint64_t seed, double tolerance);
+                                        uint64_t seed, double tolerance, int perPart = 0);
+// The largest distance to the mesh over @p perPart boundary samples of every part of @p model
+// (each corner sphere, edge cone and tangent triangle), whatever its area: a small sphere or a
+// sliver that pokes out of the mesh is a large distance on a tiny area, which area-uniform
+// samples (the check's among them) rarely see, and a dense assessment then finds.
+double partwiseMaxDistance(const Target& target, const Model& model, int perPart, uint64_t seed);
 // Area-uniform boundary samples of @p model, parameterised by element.
 std::vector<BoundarySample> sampleModelBoundary(const Model& model, size_t count, uint64_t seed);
 
@@ -159,16 +169,18 @@ int improveConnectivity(const Target& target, Model& model, const SearchOptions&
 struct TopologyOptions {
   FitOptions stepFit{1, 8, 12.0, 1.0, false};  // the short fit after each accepted move
   int newBoundarySamples = 192;                // fresh boundary samples of a move's new elements
-  int moveRounds = 12;        // accepted element moves at most, before and after the splits
-  int neighbours = 5;         // each sphere's nearest spheres, by surface gap, for new elements
-  double maxGap = 1.0;        // ... whose gap is under this many times the larger radius
-  int splitRounds = 8;        // accepted split-merge moves at most
-  int splitCandidates = 4;    // worst spheres tried per round
-  int splitTrials = 20;       // split-merge moves tried at most
-  int splitMoveRounds = 0;    // element moves after each split-merge, before it is judged
-  int movesTried = 2;         // best-ranked element moves refitted and measured per round
-  double minGain = 1e-3;      // relative drop of the sampled score that a move must bring
-  double timeBudgetMs = 0.0;  // > 0: no further split-merge once spent (load-dependent result)
+  int moveRounds = 8;          // accepted element moves at most, before and after the splits
+  int neighbours = 5;          // each sphere's nearest spheres, by surface gap, for new elements
+  double maxGap = 1.0;         // ... whose gap is under this many times the larger radius
+  int splitRounds = 12;        // accepted split-merge moves at most
+  int splitCandidates = 4;     // worst spheres tried per round
+  int splitTrials = 16;        // split-merge moves tried at most
+  int splitMoveRounds = 0;     // element moves after each split-merge, before it is judged
+  int refinePairs = 8;         // split-merge: best pairs whose end-sphere merges are also tried
+  int movesTried = 2;          // best-ranked element moves refitted and measured per round
+  double minGain = 1e-3;       // relative drop of the sampled score that a move must bring
+  double splitMinGain = 0.01;  // ... and a split-merge, a large change (above the samples' noise)
+  double timeBudgetMs = 0.0;   // > 0: no further split-merge once spent (load-dependent result)
 };
 
 // At the model's sphere count: element moves (add a segment or a triangle between nearby

@@ -434,12 +434,7 @@ Model splitSphere(const Target& target, const Measured& s, const Blame& blame, i
 
 }  // namespace
 
-int refineTopology(const Target& target, Model& model, const TopologyOptions& optionsIn) {
-  TopologyOptions options = optionsIn;
-  if (const char* env = std::getenv("SPHEREMESH_TOPO"))  // TEMPORARY tuning hook
-    std::sscanf(env, "%d,%d,%d,%d,%d,%d,%lf,%d", &options.moveRounds, &options.splitRounds,
-                &options.splitCandidates, &options.splitTrials, &options.splitMoveRounds,
-                &options.movesTried, &options.minGain, &options.stepFit.innerIterations);
+int refineTopology(const Target& target, Model& model, const TopologyOptions& options) {
   model = canonicalModel(model);
   if (model.spheres.size() < 3) return elementMoves(target, model, options, options.moveRounds, 11);
   int accepted = elementMoves(target, model, options, options.moveRounds, target.seed + 101);
@@ -462,19 +457,23 @@ int refineTopology(const Target& target, Model& model, const TopologyOptions& op
       if (variant == 1 && !ranked[r].meshSide) continue;
       if (trials++ >= options.splitTrials || spent()) break;
       Model m = splitSphere(target, s, ranked[r], variant);
+      // The sphere count is restored by the measured collapse (ranked after a fit of the split
+      // model), which picks the pair whose merge does the least damage where it acts.
       SearchOptions so;
       so.targetSpheres = s.model.spheres.size();
       so.stepFit = options.stepFit;
       so.newBoundarySamples = options.newBoundarySamples;
+      so.refinePairs = options.refinePairs;
       collapseMeasured(target, m, so, nullptr);
-      elementMoves(target, m, options, options.splitMoveRounds, target.seed + 31 * trials);
+      if (options.splitMoveRounds > 0)
+        elementMoves(target, m, options, options.splitMoveRounds, target.seed + 31 * trials);
       const double e = scoreOf(measureModel(target, m, verifySeed)).value();
       if (std::getenv("SPHEREMESH_OPTIMIZE_TRACE"))
         std::fprintf(stderr, "  split %u/%d (worst %.3f%% %c): %.3f%% -> %.3f%%\n",
                      ranked[r].sphere, variant, 100 * ranked[r].error / target.diagonal,
                      ranked[r].meshSide ? 'A' : 'B', 100 * current / target.diagonal,
                      100 * e / target.diagonal);
-      if (e < current * (1.0 - options.minGain)) {
+      if (e < current * (1.0 - options.splitMinGain)) {
         model = m;
         ++accepted;
         improved = true;
