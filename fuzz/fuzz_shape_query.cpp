@@ -1,6 +1,7 @@
 // libFuzzer target: validation plus the exact queries. The input is read as a `.sphere-mesh`
 // text; when it is valid, a Shape is compiled and queried at points spread over and around its
-// bounds; every answer must be finite and the closest point must lie on the boundary.
+// bounds; every answer must be finite and the closest point must lie on the boundary. Rays through
+// the same points must get the same first hit from the eight-wide and the binary BVH walks.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include <string_view>
 
 #include "spheremesh/error.h"
+#include "spheremesh/raycast.h"
 #include "spheremesh/shape.h"
 #include "spheremesh/sphere_mesh_io.h"
 
@@ -30,6 +32,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   spheremesh::ShapeSettings gridSettings;
   gridSettings.candidateGrid = true;
   spheremesh::Shape gridShape(mesh, gridSettings);
+  spheremesh::Shape binaryShape(mesh, {.rayTraversal = spheremesh::RayTraversal::Binary});
   uint32_t state = 12345u + static_cast<uint32_t>(size);
   auto next = [&] {
     state = state * 1664525u + 1013904223u;
@@ -46,6 +49,26 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!(std::fabs(viaGrid - c.distance) <= 1e-5f * scale)) {
       std::fprintf(stderr, "grid and BVH disagree: %g vs %g\n", viaGrid, c.distance);
       std::abort();
+    }
+    // The two ray walks see the same boxes and bounds and break ties alike: on well-conditioned
+    // rays the same bits (tests/test_raycast.cpp checks that). Here the geometry can be
+    // arbitrarily ill-conditioned (a cone 10^7 times longer than thick, a ray nearly along it), and
+    // then a bound can pass the closed form's entry by its rounding and the winner depends on the
+    // order; what must hold anyway: the same hit or miss, and every hit point on the boundary.
+    const glm::vec3 toward = box.min + extent * glm::vec3(next(), next(), next());
+    const spheremesh::Ray ray{p, toward - p, 4.0f * scale};
+    const auto wideHit = spheremesh::raycast(shape, ray);
+    const auto binaryHit = spheremesh::raycast(binaryShape, ray);
+    if (bool(wideHit) != bool(binaryHit)) {
+      std::fprintf(stderr, "wide and binary ray walks disagree on hit or miss\n");
+      std::abort();
+    }
+    for (const auto& hit : {wideHit, binaryHit}) {
+      const float off = hit ? std::fabs(shape.signedDistance(hit->point)) : 0.0f;
+      if (!(off <= 1e-3f * scale)) {
+        std::fprintf(stderr, "ray hit point is %g off the boundary (scale %g)\n", off, scale);
+        std::abort();
+      }
     }
     // Outside, the nearest primitive's closest point is the union's; inside, projection is.
     glm::vec3 q = c.distance > 0.0f ? c.point : shape.projectToBoundary(p);

@@ -378,7 +378,7 @@ TEST(RaycastShape, FarOriginStaysAccurate) {
 
 // A shape of one element casts through its BVH and the supporting half-spaces in front of the
 // exact test; those must never cut off a hit, grazing ones included: the shape's answer is the
-// primitive's, bit for bit.
+// primitive's, bit for bit. Rays tangent to the boundary, many lying in a wedge's face plane.
 TEST(RaycastShape, OneElementShapeMatchesItsPrimitiveOnGrazingRays) {
   std::mt19937 rng(31);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f), r(0.05f, 0.6f);
@@ -391,8 +391,10 @@ TEST(RaycastShape, OneElementShapeMatchesItsPrimitiveOnGrazingRays) {
     else
       m.triangles = {{0, 1, 2}};
     if (e % 3 == 0) m.spheres.pop_back();
-    const Shape shape(m);
+    // Both traversals (RayTraversal): each has its own cull in front of the exact test.
+    const Shape shape(m, {.rayTraversal = e % 2 ? RayTraversal::Binary : RayTraversal::Wide});
     ASSERT_EQ(shape.primitives().size(), 1u);
+    ASSERT_EQ(shape.wideNodes().empty(), e % 2 == 1);
     const Primitive& prim = shape.primitives()[0];
     for (int k = 0; k < 200; ++k) {
       // Tangent to the boundary at a random point, nudged in or out by a hair.
@@ -407,12 +409,97 @@ TEST(RaycastShape, OneElementShapeMatchesItsPrimitiveOnGrazingRays) {
       ASSERT_EQ(bool(got), bool(want)) << e << " " << k;
       if (want) {
         EXPECT_EQ(got->distance, want->distance) << e << " " << k;
+        // The oracle: the point reported lies on the boundary. A ray in a tangent triangle's
+        // plane once got a Moeller-Trumbore crossing over a unit away from the wedge.
+        EXPECT_LT(std::abs(signedDistance(prim, want->point)), 1e-4f) << e << " " << k;
         ++grazes;
       }
       EXPECT_EQ(raycastAny(shape, ray), bool(want)) << e << " " << k;
     }
   }
   EXPECT_GT(grazes, 2000);
+}
+
+// The eight-wide BVH walk (SIMD) and the binary one find the same answers bit for bit: first hit
+// (distance, primitive, normal, exit), any hit and all hits. Shapes from 1 to about 300
+// primitives; rays from outside, from inside, grazing a primitive's bounding sphere and from far
+// away (10^4 x the shape's size); unlimited and short ones.
+TEST(RaycastShape, WideAndBinaryTraversalsAgreeBitForBit) {
+  int hits = 0, exits = 0;
+  for (uint32_t seed = 41; seed <= 48; ++seed) {
+    const int spheres[] = {3, 8, 40, 120, 400};
+    const SphereMesh mesh = randomMesh(seed, spheres[seed % 5]);
+    const Shape wide(mesh, {.rayTraversal = RayTraversal::Wide});
+    const Shape binary(mesh, {.rayTraversal = RayTraversal::Binary});
+    ASSERT_FALSE(wide.wideNodes().empty());
+    ASSERT_TRUE(binary.wideNodes().empty());
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    for (int k = 0; k < 1500; ++k) {
+      glm::vec3 o = 2.5f * glm::vec3(u(rng), u(rng), u(rng));
+      glm::vec3 target = 0.8f * glm::vec3(u(rng), u(rng), u(rng));
+      if (k % 5 == 1) o = wide.mesh().spheres[k % wide.mesh().spheres.size()].center;
+      if (k % 5 == 2) {  // tangent to a primitive's bounding sphere
+        const Sphere& b = wide.primitives()[k % wide.primitives().size()].boundingSphere;
+        glm::vec3 t = glm::normalize(glm::cross(target - b.center, glm::vec3(0.3f, 1, 0.2f)));
+        target = b.center + b.radius * glm::normalize(glm::cross(t, target - b.center));
+        o = target - 3.0f * t;
+      }
+      if (k % 5 == 3) o = target + 1e4f * glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+      const glm::vec3 d = target - o;
+      if (glm::length(d) < 1e-3f) continue;
+      const Ray ray{o, d, k % 7 ? 2e4f : 1.5f};
+      const auto a = raycast(wide, ray), b = raycast(binary, ray);
+      ASSERT_EQ(bool(a), bool(b)) << seed << " " << k;
+      if (a) {
+        EXPECT_EQ(a->distance, b->distance) << seed << " " << k;
+        EXPECT_EQ(a->primitive, b->primitive) << seed << " " << k;
+        EXPECT_EQ(a->normal, b->normal) << seed << " " << k;
+        EXPECT_EQ(a->exit, b->exit) << seed << " " << k;
+        ++hits;
+        exits += a->exit;
+      }
+      EXPECT_EQ(raycastAny(wide, ray), raycastAny(binary, ray)) << seed << " " << k;
+      std::vector<RayHit> allA, allB;
+      raycastAll(wide, ray, allA);
+      raycastAll(binary, ray, allB);
+      ASSERT_EQ(allA.size(), allB.size()) << seed << " " << k;
+      for (size_t i = 0; i < allA.size(); ++i) EXPECT_EQ(allA[i].distance, allB[i].distance);
+    }
+  }
+  EXPECT_GT(hits, 3000);
+  EXPECT_GT(exits, 500);
+}
+
+// Every primitive sits in exactly one lane of the wide BVH, inside its lane's box, and every
+// node but the root is some lane's child.
+TEST(RaycastShape, WideBvhHoldsEveryPrimitiveOnce) {
+  for (int spheres : {1, 5, 40, 400}) {
+    const Shape shape(randomMesh(60 + spheres, spheres));
+    const auto& nodes = shape.wideNodes();
+    std::vector<int> seen(shape.primitives().size(), 0), parents(nodes.size(), 0);
+    for (const WideNode& n : nodes) {
+      ASSERT_GE(n.count, 1u);
+      ASSERT_LE(n.count, 8u);
+      for (uint32_t l = 0; l < n.count; ++l) {
+        if (n.child[l] & kWidePrimitive) {
+          const uint32_t p = n.child[l] & ~kWidePrimitive;
+          ASSERT_LT(p, seen.size());
+          ++seen[p];
+          const Aabb b = bounds(shape.primitives()[p]);
+          for (int a = 0; a < 3; ++a) {
+            EXPECT_LE(n.lo[a][l], b.min[a]);
+            EXPECT_GE(n.hi[a][l], b.max[a]);
+          }
+        } else {
+          ASSERT_LT(n.child[l], nodes.size());
+          ++parents[n.child[l]];
+        }
+      }
+    }
+    for (int c : seen) EXPECT_EQ(c, 1);
+    for (size_t i = 1; i < nodes.size(); ++i) EXPECT_EQ(parents[i], 1);
+  }
 }
 
 TEST(RaycastShape, BatchMatchesSingle) {

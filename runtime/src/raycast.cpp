@@ -29,7 +29,11 @@
 // (front to back) gives candidates with a cheap lower bound of their entry (box, bounding sphere
 // and the supporting half-spaces of Shape::rayBounds()); they are tested nearest bound first, and
 // a candidate whose bound is past the best entry found is never tested. On overlapping
-// sphere-meshes that halves the exact tests (benchmarks/collision.md).
+// sphere-meshes that halves the exact tests (benchmarks/collision.md). The walk runs over the
+// shape's eight-wide BVH (Shape::wideNodes(): eight child boxes per AVX test, after Wald et al.
+// 2008 and Embree's BVH8), or over the binary one it was collapsed from (RayTraversal::Binary);
+// both see the same boxes and bounds, and ties go to the lower primitive index, so they agree bit
+// for bit.
 
 #include "spheremesh/raycast.h"
 
@@ -39,6 +43,12 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define SPHEREMESH_RAY_AVX 1
+#else
+#define SPHEREMESH_RAY_AVX 0
 #endif
 
 #include <glm/geometric.hpp>
@@ -144,17 +154,33 @@ inline void coneCrossings(const RoundConeData& k, uint8_t i, glm::vec3 o, glm::v
 
 // Crossing of the line with a tangent triangle (Moeller and Trumbore 1997), with a small
 // barycentric tolerance so that a ray through the seam between a triangle and an edge cone is
-// seen by at least one of them.
-inline void triangleCrossing(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 o, glm::vec3 d,
-                             uint8_t piece, Crossings& out) {
+// seen by at least one of them. Moeller-Trumbore divides by det, the sine of the angle between
+// the ray and the plane: for a ray within about 1e-4 rad of the plane (one grazing along a flat
+// face) its barycentrics lose every digit and can accept a point far off the triangle. There the
+// crossing is taken with the plane n . x = n . a instead and kept only when that point itself lies
+// in the triangle, so whatever t rounding gives, the point reported is on the face.
+inline void triangleCrossing(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 n, glm::vec3 o,
+                             glm::vec3 d, uint8_t piece, Crossings& out) {
+  constexpr float kTol = 1e-6f;
   const glm::vec3 e1 = b - a, e2 = c - a;
+  const float nd = glm::dot(n, d);  // n is the triangle's unit normal (its tangent plane's)
+  if (std::abs(nd) < 1e-4f) {
+    if (std::abs(nd) < 1e-12f) return;  // in or parallel to the plane: the edge cones see it
+    const float t = glm::dot(n, a - o) / nd;
+    const glm::vec3 x = o + t * d, cn = glm::cross(e1, e2);  // |cn| = twice the area
+    const float tol = -kTol * glm::dot(cn, cn);
+    if (glm::dot(cn, glm::cross(e1, x - a)) < tol || glm::dot(cn, glm::cross(c - b, x - b)) < tol ||
+        glm::dot(cn, glm::cross(a - c, x - c)) < tol)
+      return;
+    out.add(t, piece);
+    return;
+  }
   const glm::vec3 pv = glm::cross(d, e2);
   const float det = glm::dot(e1, pv);
-  if (std::abs(det) < 1e-30f) return;  // parallel to the plane: the edge cones see it
+  if (std::abs(det) < 1e-30f) return;  // a degenerate (zero-area) triangle
   const float inv = 1.0f / det;
   const glm::vec3 tv = o - a;
   const float u = glm::dot(tv, pv) * inv;
-  constexpr float kTol = 1e-6f;
   if (u < -kTol || u > 1.0f + kTol) return;
   const glm::vec3 qv = glm::cross(tv, e1);
   const float v = glm::dot(d, qv) * inv;
@@ -209,7 +235,7 @@ inline Crossings primitiveCrossings(const Primitive& prim, glm::vec3 o, glm::vec
       const bool enters = plus ? plusEnters : minusEnters;
       triangleCrossing(prim.corners[0].center + prim.corners[0].radius * n,
                        prim.corners[1].center + prim.corners[1].radius * n,
-                       prim.corners[2].center + prim.corners[2].radius * n, o, d,
+                       prim.corners[2].center + prim.corners[2].radius * n, n, o, d,
                        plus ? kPlus : kMinus, enters ? enter : leave);
       if (k == 0 && enters && enter.any() && enter.lo >= entryFrom) {
         enter.hi = enter.lo, enter.hiPiece = enter.loPiece;
@@ -439,6 +465,50 @@ std::optional<RayHit> exitFromInside(const Shape& shape, const PreparedRay& r) {
   return makeHit(shape.primitives()[prim], prim, r, cur, piece, true);
 }
 
+#if SPHEREMESH_RAY_AVX
+// entryBound()'s half-space clipping, all eight lanes at once: per lane the SSE2 form's operations
+// (no FMA contraction), so the same lo and hi. False when the line misses some half-space.
+__attribute__((target("avx"))) bool clipAvx(const RayBound& rb, glm::vec3 q, glm::vec3 d, float& lo,
+                                            float& hi) {
+  const __m256 nx = _mm256_loadu_ps(rb.nx), ny = _mm256_loadu_ps(rb.ny),
+               nz = _mm256_loadu_ps(rb.nz);
+  const __m256 a =
+      _mm256_sub_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(nx, _mm256_set1_ps(q.x)),
+                                                _mm256_mul_ps(ny, _mm256_set1_ps(q.y))),
+                                  _mm256_mul_ps(nz, _mm256_set1_ps(q.z))),
+                    _mm256_loadu_ps(rb.w));
+  const __m256 b = _mm256_add_ps(
+      _mm256_add_ps(_mm256_mul_ps(nx, _mm256_set1_ps(d.x)), _mm256_mul_ps(ny, _mm256_set1_ps(d.y))),
+      _mm256_mul_ps(nz, _mm256_set1_ps(d.z)));
+  const __m256 absMask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 parallel =
+      _mm256_cmp_ps(_mm256_and_ps(b, absMask), _mm256_set1_ps(1e-20f), _CMP_LT_OQ);
+  const __m256 outside = _mm256_and_ps(parallel, _mm256_cmp_ps(a, zero, _CMP_GT_OQ));
+  if (_mm256_movemask_ps(outside)) return false;
+  // Masks by and/or (blendv invites GCC to split the lanes into branches).
+  const __m256 safe =
+      _mm256_or_ps(_mm256_and_ps(parallel, _mm256_set1_ps(1.0f)), _mm256_andnot_ps(parallel, b));
+  const __m256 t = _mm256_div_ps(_mm256_sub_ps(zero, a), safe);
+  const __m256 enters = _mm256_andnot_ps(parallel, _mm256_cmp_ps(b, zero, _CMP_LT_OQ));
+  const __m256 leaves = _mm256_andnot_ps(parallel, _mm256_cmp_ps(b, zero, _CMP_GT_OQ));
+  const __m256 lo8 = _mm256_set1_ps(lo), hi8 = _mm256_set1_ps(hi);
+  __m256 vlo = _mm256_or_ps(_mm256_and_ps(enters, t), _mm256_andnot_ps(enters, lo8));
+  __m256 vhi = _mm256_or_ps(_mm256_and_ps(leaves, t), _mm256_andnot_ps(leaves, hi8));
+  vlo = _mm256_max_ps(vlo, lo8);
+  vhi = _mm256_min_ps(vhi, hi8);
+  __m128 l4 = _mm_max_ps(_mm256_castps256_ps128(vlo), _mm256_extractf128_ps(vlo, 1));
+  __m128 h4 = _mm_min_ps(_mm256_castps256_ps128(vhi), _mm256_extractf128_ps(vhi, 1));
+  l4 = _mm_max_ps(l4, _mm_shuffle_ps(l4, l4, _MM_SHUFFLE(1, 0, 3, 2)));
+  l4 = _mm_max_ps(l4, _mm_shuffle_ps(l4, l4, _MM_SHUFFLE(2, 3, 0, 1)));
+  h4 = _mm_min_ps(h4, _mm_shuffle_ps(h4, h4, _MM_SHUFFLE(1, 0, 3, 2)));
+  h4 = _mm_min_ps(h4, _mm_shuffle_ps(h4, h4, _MM_SHUFFLE(2, 3, 0, 1)));
+  lo = _mm_cvtss_f32(l4);
+  hi = _mm_cvtss_f32(h4);
+  return true;
+}
+#endif
+
 // Conservative bound of a primitive's interval along the ray: its bounding sphere's (which also
 // gives the precision shift), cut by its box entry @p tbox and its supporting half-spaces. False
 // when the ray cannot meet the primitive at t >= 0, or only after @p limit; else @p bound is at
@@ -458,51 +528,59 @@ inline bool entryBound(const Primitive& prim, const RayBound& rb, const Prepared
   // quotient could overflow), and then inside or out as a says. Without branches: the signs of b
   // follow no pattern a predictor could learn.
   if (rb.count > 0) {
-#if defined(__SSE2__)
-    const __m128 qx = _mm_set1_ps(q.x), qy = _mm_set1_ps(q.y), qz = _mm_set1_ps(q.z);
-    const __m128 dx = _mm_set1_ps(r.d.x), dy = _mm_set1_ps(r.d.y), dz = _mm_set1_ps(r.d.z);
-    const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
-    const __m128 tiny = _mm_set1_ps(1e-20f), zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
-    __m128 vlo = _mm_set1_ps(lo), vhi = _mm_set1_ps(hi), outside = zero;
-    for (uint32_t g = 0; g < rb.count; g += 4) {
-      const __m128 nx = _mm_load_ps(rb.nx + g), ny = _mm_load_ps(rb.ny + g),
-                   nz = _mm_load_ps(rb.nz + g);
-      const __m128 a = _mm_sub_ps(
-          _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, qx), _mm_mul_ps(ny, qy)), _mm_mul_ps(nz, qz)),
-          _mm_load_ps(rb.w + g));
-      const __m128 b =
-          _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, dx), _mm_mul_ps(ny, dy)), _mm_mul_ps(nz, dz));
-      const __m128 parallel = _mm_cmplt_ps(_mm_and_ps(b, absMask), tiny);
-      outside = _mm_or_ps(outside, _mm_and_ps(parallel, _mm_cmpgt_ps(a, zero)));
-      const __m128 safe = _mm_or_ps(_mm_and_ps(parallel, one), _mm_andnot_ps(parallel, b));
-      const __m128 t = _mm_div_ps(_mm_sub_ps(zero, a), safe);
-      const __m128 enters = _mm_andnot_ps(parallel, _mm_cmplt_ps(b, zero));
-      const __m128 leaves = _mm_andnot_ps(parallel, _mm_cmpgt_ps(b, zero));
-      vlo = _mm_max_ps(vlo, _mm_or_ps(_mm_and_ps(enters, t), _mm_andnot_ps(enters, vlo)));
-      vhi = _mm_min_ps(vhi, _mm_or_ps(_mm_and_ps(leaves, t), _mm_andnot_ps(leaves, vhi)));
-    }
-    vlo = _mm_max_ps(vlo, _mm_shuffle_ps(vlo, vlo, _MM_SHUFFLE(1, 0, 3, 2)));
-    vlo = _mm_max_ps(vlo, _mm_shuffle_ps(vlo, vlo, _MM_SHUFFLE(2, 3, 0, 1)));
-    vhi = _mm_min_ps(vhi, _mm_shuffle_ps(vhi, vhi, _MM_SHUFFLE(1, 0, 3, 2)));
-    vhi = _mm_min_ps(vhi, _mm_shuffle_ps(vhi, vhi, _MM_SHUFFLE(2, 3, 0, 1)));
-    lo = _mm_cvtss_f32(vlo);
-    hi = _mm_cvtss_f32(vhi);
-    if (_mm_movemask_ps(outside)) return false;
-#else
-    for (uint32_t i = 0; i < rb.count; ++i) {
-      const float a = rb.nx[i] * q.x + rb.ny[i] * q.y + rb.nz[i] * q.z - rb.w[i];
-      const float b = rb.nx[i] * r.d.x + rb.ny[i] * r.d.y + rb.nz[i] * r.d.z;
-      if (std::abs(b) < 1e-20f) {
-        if (a > 0.0f) return false;
-        continue;
-      }
-      const float t = -a / b;
-      if (b > 0.0f)
-        hi = std::min(hi, t);
-      else
-        lo = std::max(lo, t);
-    }
+#if SPHEREMESH_RAY_AVX
+    static const bool avx = __builtin_cpu_supports("avx");
+    if (avx) {
+      if (!clipAvx(rb, q, r.d, lo, hi)) return false;
+    } else
 #endif
+    {
+#if defined(__SSE2__)
+      const __m128 qx = _mm_set1_ps(q.x), qy = _mm_set1_ps(q.y), qz = _mm_set1_ps(q.z);
+      const __m128 dx = _mm_set1_ps(r.d.x), dy = _mm_set1_ps(r.d.y), dz = _mm_set1_ps(r.d.z);
+      const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+      const __m128 tiny = _mm_set1_ps(1e-20f), zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+      __m128 vlo = _mm_set1_ps(lo), vhi = _mm_set1_ps(hi), outside = zero;
+      for (uint32_t g = 0; g < rb.count; g += 4) {
+        const __m128 nx = _mm_load_ps(rb.nx + g), ny = _mm_load_ps(rb.ny + g),
+                     nz = _mm_load_ps(rb.nz + g);
+        const __m128 a = _mm_sub_ps(
+            _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, qx), _mm_mul_ps(ny, qy)), _mm_mul_ps(nz, qz)),
+            _mm_load_ps(rb.w + g));
+        const __m128 b =
+            _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, dx), _mm_mul_ps(ny, dy)), _mm_mul_ps(nz, dz));
+        const __m128 parallel = _mm_cmplt_ps(_mm_and_ps(b, absMask), tiny);
+        outside = _mm_or_ps(outside, _mm_and_ps(parallel, _mm_cmpgt_ps(a, zero)));
+        const __m128 safe = _mm_or_ps(_mm_and_ps(parallel, one), _mm_andnot_ps(parallel, b));
+        const __m128 t = _mm_div_ps(_mm_sub_ps(zero, a), safe);
+        const __m128 enters = _mm_andnot_ps(parallel, _mm_cmplt_ps(b, zero));
+        const __m128 leaves = _mm_andnot_ps(parallel, _mm_cmpgt_ps(b, zero));
+        vlo = _mm_max_ps(vlo, _mm_or_ps(_mm_and_ps(enters, t), _mm_andnot_ps(enters, vlo)));
+        vhi = _mm_min_ps(vhi, _mm_or_ps(_mm_and_ps(leaves, t), _mm_andnot_ps(leaves, vhi)));
+      }
+      vlo = _mm_max_ps(vlo, _mm_shuffle_ps(vlo, vlo, _MM_SHUFFLE(1, 0, 3, 2)));
+      vlo = _mm_max_ps(vlo, _mm_shuffle_ps(vlo, vlo, _MM_SHUFFLE(2, 3, 0, 1)));
+      vhi = _mm_min_ps(vhi, _mm_shuffle_ps(vhi, vhi, _MM_SHUFFLE(1, 0, 3, 2)));
+      vhi = _mm_min_ps(vhi, _mm_shuffle_ps(vhi, vhi, _MM_SHUFFLE(2, 3, 0, 1)));
+      lo = _mm_cvtss_f32(vlo);
+      hi = _mm_cvtss_f32(vhi);
+      if (_mm_movemask_ps(outside)) return false;
+#else
+      for (uint32_t i = 0; i < rb.count; ++i) {
+        const float a = rb.nx[i] * q.x + rb.ny[i] * q.y + rb.nz[i] * q.z - rb.w[i];
+        const float b = rb.nx[i] * r.d.x + rb.ny[i] * r.d.y + rb.nz[i] * r.d.z;
+        if (std::abs(b) < 1e-20f) {
+          if (a > 0.0f) return false;
+          continue;
+        }
+        const float t = -a / b;
+        if (b > 0.0f)
+          hi = std::min(hi, t);
+        else
+          lo = std::max(lo, t);
+      }
+#endif
+    }
   }
   if (lo > localLimit) return false;
   // The half-spaces' offsets are grown, so rounding cannot make a grazing ray miss them; the box
@@ -529,14 +607,30 @@ struct FirstEntry {
   const std::vector<Primitive>& prims;
   const PreparedRay& r;
   float best;
+  const float tol;   // the shape's boundaryTolerance()
+  float cut = kInf;  // cutoff()
   uint32_t winner = kNoPrimitive;
   uint8_t piece = 0;
   bool inside = false;
   int head = 0, count = 0;      // pending[head, count) is waiting, sorted by (bound, item)
   Candidate pending[kPending];  // left uninitialised: only [head, count) is read
 
-  FirstEntry(const std::vector<Primitive>& p, const PreparedRay& ray)
-      : prims(p), r(ray), best(ray.maxT) {}
+  FirstEntry(const std::vector<Primitive>& p, const PreparedRay& ray, float tolerance)
+      : prims(p), r(ray), best(ray.maxT), tol(tolerance) {
+    setBest(ray.maxT);
+  }
+
+  // What a lower bound must exceed to rule a candidate out: best plus a few ulps of it and of
+  // the shape. The bounds are rounded too (a far origin's sphere entry can come out an ulp past
+  // the exact entry), and a candidate that ties with best must still be tested, so that ties
+  // go to the lower primitive index whichever traversal and order found them.
+  // (Past 1e30 no bound is finer than that: infinity, which also keeps FLT_MAX from overflowing.)
+  float cutoff() const { return cut; }
+  // Sets best and the cutoff that follows from it (read far more often than best changes).
+  void setBest(float t) {
+    best = t;
+    cut = t < 1e30f ? t + (1e-6f * t + tol) : kInf;
+  }
 
   // True while some candidate waits.
   bool waiting() const { return head < count; }
@@ -563,7 +657,7 @@ struct FirstEntry {
   void flush(float limit) {
     for (; head < count; ++head) {
       const Candidate& c = pending[head];
-      if (c.bound > best) {
+      if (c.bound > cutoff()) {
         head = count = 0;
         return;
       }
@@ -576,12 +670,40 @@ struct FirstEntry {
       }
       // Ties go to the lower primitive index, so the answer does not depend on the visit order.
       if (iv.enter < best || (iv.enter == best && c.item < winner)) {
-        best = iv.enter;
+        setBest(iv.enter);
         piece = iv.enterPiece;
         winner = c.item;
       }
     }
     head = count = 0;
+  }
+
+  // One primitive whose box the ray enters at @p tbox: clipped by its half-spaces, then waiting
+  // for its exact test (closest hit), or tested at once (@p any: the first hit found wins, in
+  // winner). True to stop the walk: inside, or a hit found with @p any.
+  bool consider(const std::vector<RayBound>& bounds, uint32_t item, float tbox, bool any) {
+    float shift, bound;
+    if (!entryBound(prims[item], bounds[item], r, tbox, cutoff(), shift, bound)) return false;
+    if (any) {
+      Span iv;
+      if (!exactInterval(prims[item], r.o, r.d, shift, iv, true) || iv.exit < 0.0f ||
+          iv.enter > best)
+        return false;
+      if (iv.enter < 0.0f) {
+        inside = true;
+        return true;
+      }
+      setBest(iv.enter);
+      piece = iv.enterPiece;
+      winner = item;
+      return true;
+    }
+    if (!push({bound, shift, item})) {
+      flush(kInf);
+      if (inside) return true;
+      push({bound, shift, item});
+    }
+    return false;
   }
 };
 
@@ -592,37 +714,10 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
   const Bvh& bvh = shape.bvh();
   const auto& nodes = bvh.nodes();
   const auto& prims = shape.primitives();
-  FirstEntry fe(prims, r);
+  FirstEntry fe(prims, r, shape.boundaryTolerance());
   best = r.maxT;
   inside = false;
   if (nodes.empty()) return kNoPrimitive;
-  uint32_t found = kNoPrimitive;  // with any: the primitive found
-  // One candidate whose box the ray enters at tbox; true to stop (inside, or any hit found).
-  auto consider = [&](uint32_t item, float tbox) {
-    float shift, bound;
-    if (!entryBound(prims[item], shape.rayBounds()[item], r, tbox, fe.best, shift, bound))
-      return false;
-    if (any) {
-      Span iv;
-      if (!exactInterval(prims[item], r.o, r.d, shift, iv, true) || iv.exit < 0.0f ||
-          iv.enter > fe.best)
-        return false;
-      if (iv.enter < 0.0f) {
-        fe.inside = true;
-        return true;
-      }
-      fe.best = iv.enter;
-      fe.piece = iv.enterPiece;
-      found = item;
-      return true;
-    }
-    if (!fe.push({bound, shift, item})) {
-      fe.flush(kInf);
-      if (fe.inside) return true;
-      fe.push({bound, shift, item});
-    }
-    return false;
-  };
   struct Entry {
     uint32_t node;
     float t;
@@ -630,27 +725,27 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
   Entry stack[Bvh::kMaxDepth];
   int top = 0;
   uint32_t node = 0;
-  float tnode = slab(nodes[0].box, r, fe.best);
+  float tnode = slab(nodes[0].box, r, fe.cutoff());
   for (;;) {
     // Candidates met before this node's box may settle the answer without opening it.
-    if (fe.waiting() && tnode <= fe.best) {
+    if (fe.waiting() && tnode <= fe.cutoff()) {
       fe.flush(tnode);
       if (fe.inside) break;
     }
-    if (tnode <= fe.best) {
+    if (tnode <= fe.cutoff()) {
       const Bvh::Node& n = nodes[node];
       if (n.leaf()) {
         bool stop = false;
         for (uint32_t k = n.offset, end = n.offset + n.count; k < end && !stop; ++k) {
-          const float tbox = slab(bvh.itemBoxes()[k], r, fe.best);
-          if (tbox <= fe.best) stop = consider(bvh.items()[k], tbox);
+          const float tbox = slab(bvh.itemBoxes()[k], r, fe.cutoff());
+          if (tbox <= fe.cutoff()) stop = fe.consider(shape.rayBounds(), bvh.items()[k], tbox, any);
         }
         if (stop) break;
       } else {
         uint32_t a = node + 1, b = n.offset;
-        float ta = slab(nodes[a].box, r, fe.best), tb = slab(nodes[b].box, r, fe.best);
+        float ta = slab(nodes[a].box, r, fe.cutoff()), tb = slab(nodes[b].box, r, fe.cutoff());
         if (tb < ta) std::swap(a, b), std::swap(ta, tb);
-        if (tb <= fe.best) stack[top++] = {b, tb};
+        if (tb <= fe.cutoff()) stack[top++] = {b, tb};
         node = a;
         tnode = ta;
         continue;
@@ -666,7 +761,132 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
   if (inside) return kNoPrimitive;
   best = fe.best;
   piece = fe.piece;
-  return any ? found : fe.winner;
+  return fe.winner;
+}
+
+// The ray's entries into the boxes of @p n's children within [0, tmax]: the lanes it meets (a bit
+// mask) and their entries in @p tn. Per lane the same operations as slab(), so the same values.
+#if SPHEREMESH_RAY_AVX
+// "avx" only: no FMA contraction, so the values are those of the SSE2 and scalar forms.
+__attribute__((target("avx"))) unsigned wideSlabAvx(const WideNode& n, const PreparedRay& r,
+                                                    float tmax, float* tn) {
+  __m256 near = _mm256_setzero_ps(), far = _mm256_set1_ps(tmax);
+  for (int a = 0; a < 3; ++a) {
+    const bool flip = r.inv[a] < 0.0f;
+    const __m256 o = _mm256_set1_ps(r.o[a]), inv = _mm256_set1_ps(r.inv[a]);
+    const __m256 t0 =
+        _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(flip ? n.hi[a] : n.lo[a]), o), inv);
+    const __m256 t1 =
+        _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(flip ? n.lo[a] : n.hi[a]), o), inv);
+    near = _mm256_max_ps(near, t0);
+    far = _mm256_min_ps(far, t1);
+  }
+  _mm256_store_ps(tn, near);
+  return unsigned(_mm256_movemask_ps(_mm256_cmp_ps(near, far, _CMP_LE_OQ)));
+}
+#endif
+
+unsigned wideSlab(const WideNode& n, const PreparedRay& r, float tmax, float* tn) {
+#if SPHEREMESH_RAY_AVX
+  static const bool avx = __builtin_cpu_supports("avx");
+  if (avx) return wideSlabAvx(n, r, tmax, tn);
+#endif
+  unsigned mask = 0;
+#if defined(__SSE2__)
+  for (int h = 0; h < 8; h += 4) {
+    __m128 near = _mm_setzero_ps(), far = _mm_set1_ps(tmax);
+    for (int a = 0; a < 3; ++a) {
+      const bool flip = r.inv[a] < 0.0f;
+      const __m128 o = _mm_set1_ps(r.o[a]), inv = _mm_set1_ps(r.inv[a]);
+      near = _mm_max_ps(
+          near, _mm_mul_ps(_mm_sub_ps(_mm_load_ps((flip ? n.hi[a] : n.lo[a]) + h), o), inv));
+      far = _mm_min_ps(far,
+                       _mm_mul_ps(_mm_sub_ps(_mm_load_ps((flip ? n.lo[a] : n.hi[a]) + h), o), inv));
+    }
+    _mm_store_ps(tn + h, near);
+    mask |= unsigned(_mm_movemask_ps(_mm_cmple_ps(near, far))) << h;
+  }
+#else
+  for (int l = 0; l < 8; ++l) {
+    float near = 0.0f, far = tmax;
+    for (int a = 0; a < 3; ++a) {
+      const bool flip = r.inv[a] < 0.0f;
+      near = std::max(near, ((flip ? n.hi[a] : n.lo[a])[l] - r.o[a]) * r.inv[a]);
+      far = std::min(far, ((flip ? n.lo[a] : n.hi[a])[l] - r.o[a]) * r.inv[a]);
+    }
+    tn[l] = near;
+    if (near <= far) mask |= 1u << l;
+  }
+#endif
+  return mask;
+}
+
+// firstEntry() over the eight-wide BVH: each node's children are tested at once; primitives met go
+// to FirstEntry (deferred exact tests, nearest bound first), child nodes are visited nearest entry
+// first. Same candidates, same bounds and the same tie rule as the binary walk, so the same answer.
+uint32_t firstEntryWide(const Shape& shape, const PreparedRay& r, bool any, float& best,
+                        uint8_t& piece, bool& inside) {
+  const std::vector<WideNode>& wide = shape.wideNodes();
+  FirstEntry fe(shape.primitives(), r, shape.boundaryTolerance());
+  best = r.maxT;
+  inside = false;
+  struct Entry {
+    uint32_t node;
+    float t;
+  };
+  Entry stack[7 * Bvh::kMaxDepth];  // a wide node is at least one binary level below its parent
+  int top = 0;
+  uint32_t node = 0;
+  float tnode = slab(shape.bvh().nodes()[0].box, r, fe.cutoff());
+  for (;;) {
+    if (fe.waiting() && tnode <= fe.cutoff()) {
+      fe.flush(tnode);
+      if (fe.inside) break;
+    }
+    if (tnode <= fe.cutoff()) {
+      const WideNode& n = wide[node];
+      alignas(32) float tn[8];
+      unsigned mask = wideSlab(n, r, fe.cutoff(), tn) & ((1u << n.count) - 1u);
+      Entry next[8];
+      int count = 0;
+      bool stop = false;
+      for (; mask && !stop; mask &= mask - 1) {
+        const unsigned lane = unsigned(__builtin_ctz(mask));
+        const uint32_t child = n.child[lane];
+        if (child & kWidePrimitive) {
+          if (tn[lane] <= fe.cutoff())
+            stop = fe.consider(shape.rayBounds(), child & ~kWidePrimitive, tn[lane], any);
+          continue;
+        }
+        int j = count++;  // insertion by entry, nearest first
+        for (; j > 0 && next[j - 1].t > tn[lane]; --j) next[j] = next[j - 1];
+        next[j] = {child, tn[lane]};
+      }
+      if (stop) break;
+      if (count > 0) {
+        for (int i = count - 1; i >= 1; --i) stack[top++] = next[i];
+        node = next[0].node;
+        tnode = next[0].t;
+        continue;
+      }
+    }
+    if (top == 0) break;
+    --top;
+    node = stack[top].node;
+    tnode = stack[top].t;
+  }
+  if (!fe.inside && fe.waiting()) fe.flush(kInf);
+  inside = fe.inside;
+  if (inside) return kNoPrimitive;
+  best = fe.best;
+  piece = fe.piece;
+  return fe.winner;
+}
+// The first entry by whichever traversal the shape was compiled for.
+inline uint32_t findFirstEntry(const Shape& shape, const PreparedRay& r, bool any, float& best,
+                               uint8_t& piece, bool& inside) {
+  return shape.wideNodes().empty() ? firstEntry(shape, r, any, best, piece, inside)
+                                   : firstEntryWide(shape, r, any, best, piece, inside);
 }
 
 std::optional<RayHit> castPrepared(const Shape& shape, const PreparedRay& r) {
@@ -674,7 +894,7 @@ std::optional<RayHit> castPrepared(const Shape& shape, const PreparedRay& r) {
   float best;
   uint8_t piece = 0;
   bool inside;
-  uint32_t winner = firstEntry(shape, r, false, best, piece, inside);
+  uint32_t winner = findFirstEntry(shape, r, false, best, piece, inside);
   if (inside) return exitFromInside(shape, r);
   if (winner == kNoPrimitive) return std::nullopt;
   return makeHit(shape.primitives()[winner], winner, r, best, piece, false);
@@ -685,7 +905,7 @@ bool anyPrepared(const Shape& shape, const PreparedRay& r) {
   float best;
   uint8_t piece = 0;
   bool inside;
-  uint32_t winner = firstEntry(shape, r, true, best, piece, inside);
+  uint32_t winner = findFirstEntry(shape, r, true, best, piece, inside);
   return inside || winner != kNoPrimitive;
 }
 

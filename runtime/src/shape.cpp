@@ -143,8 +143,79 @@ Shape::Shape(const SphereMesh& input, const ShapeSettings& settings) {
   bvh_ = Bvh::build(boxes, {.maxLeafSize = 4});
   rayBounds_.reserve(primitives_.size());
   for (const Primitive& p : primitives_) rayBounds_.push_back(makeRayBound(p, pad.x));
+  if (settings.rayTraversal == RayTraversal::Wide) buildWideBvh();
   tolerance_ = 4e-6f * scale;
   if (settings.candidateGrid) buildGrid();
+}
+
+// Each wide node takes the binary subtree's nodes nearest its top: starting from the binary node's
+// two children (or a leaf's items), the child with the largest surface area is opened in place of
+// itself until eight are reached or only primitives are left (the SAH order of Wald et al. 2008).
+// A child that stays a binary node becomes a wide node of its own.
+void Shape::buildWideBvh() {
+  const auto& nodes = bvh_.nodes();
+  wideNodes_.clear();
+  if (nodes.empty()) return;
+  struct Pending {
+    uint32_t binary;  // binary node to collapse
+    uint32_t wide;    // wide node to fill
+  };
+  // A child while a node is collected: a binary node, or item slot k (items()[k]).
+  struct Child {
+    bool item;
+    uint32_t index;
+  };
+  auto open = [&](uint32_t b, std::vector<Child>& out) {
+    const Bvh::Node& n = nodes[b];
+    if (n.leaf()) {
+      for (uint32_t k = n.offset; k < n.offset + n.count; ++k) out.push_back({true, k});
+    } else {
+      out.push_back({false, b + 1});
+      out.push_back({false, n.offset});
+    }
+  };
+  std::vector<Pending> work{{0, 0}};
+  wideNodes_.emplace_back();
+  std::vector<Child> children;
+  while (!work.empty()) {
+    const Pending p = work.back();
+    work.pop_back();
+    children.clear();
+    open(p.binary, children);
+    for (;;) {
+      int pick = -1;
+      float area = -1.0f;
+      for (size_t i = 0; i < children.size(); ++i) {
+        if (children[i].item) continue;
+        const Bvh::Node& n = nodes[children[i].index];
+        const size_t grows = n.leaf() ? n.count : 2;
+        if (children.size() - 1 + grows > 8) continue;
+        if (n.box.surfaceArea() > area) area = n.box.surfaceArea(), pick = int(i);
+      }
+      if (pick < 0) break;
+      const uint32_t b = children[size_t(pick)].index;
+      children.erase(children.begin() + pick);
+      open(b, children);
+    }
+    // Each child's box into its lane (a new wide node for a child that stays a binary node).
+    WideNode w;
+    for (int a = 0; a < 3; ++a)
+      for (int l = 0; l < 8; ++l) w.lo[a][l] = INFINITY, w.hi[a][l] = -INFINITY;
+    w.count = uint32_t(children.size());
+    for (size_t l = 0; l < children.size(); ++l) {
+      const Child& c = children[l];
+      const Aabb box = c.item ? bvh_.itemBoxes()[c.index] : nodes[c.index].box;
+      for (int a = 0; a < 3; ++a) w.lo[a][l] = box.min[a], w.hi[a][l] = box.max[a];
+      if (c.item) {
+        w.child[l] = kWidePrimitive | bvh_.items()[c.index];
+      } else {
+        w.child[l] = uint32_t(wideNodes_.size());
+        work.push_back({c.index, uint32_t(wideNodes_.size())});
+        wideNodes_.emplace_back();
+      }
+    }
+    wideNodes_[p.wide] = w;
+  }
 }
 
 namespace {

@@ -46,8 +46,31 @@ struct alignas(16) RayBound {
   uint32_t count = 0;  ///< Planes in use (0 for a sphere: its bounding sphere is exact).
 };
 
+/// A node of the eight-wide BVH that ray casts walk: up to eight children's boxes coordinate by
+/// coordinate (tested eight at a time with AVX, four with SSE2), each child a node or a primitive.
+/// Collapsed from the binary BVH (Wald et al. 2008, "Getting rid of packets"; Embree's BVH8), so
+/// its boxes are the binary tree's node and item boxes.
+struct alignas(32) WideNode {
+  float lo[3][8];  ///< Children's box minima per axis (unused lanes: +infinity).
+  float hi[3][8];  ///< Children's box maxima per axis (unused lanes: -infinity).
+  /// Per child: the primitive index with kWidePrimitive set, or the index of a WideNode.
+  uint32_t child[8] = {};
+  uint32_t count = 0;  ///< Children in use, in lanes [0, count).
+};
+
+/// Flag of WideNode::child for a primitive (clear: a node).
+inline constexpr uint32_t kWidePrimitive = 0x80000000u;
+
+/// How ray casts walk the shape (a speed choice: the answers are the same bit for bit).
+enum class RayTraversal : uint8_t {
+  Wide,    ///< The eight-wide BVH (wideNodes()), the default: a few vector tests per ray.
+  Binary,  ///< The binary BVH (bvh()), box by box: kept as the reference the tests compare with.
+};
+
 /// Options for compiling a Shape.
 struct ShapeSettings {
+  /// How ray casts walk the shape (a speed choice only).
+  RayTraversal rayTraversal = RayTraversal::Wide;
   /// Also build the candidate grid (shapes of at most 256 primitives; see shape.cpp): signed
   /// distance and closest point of points near the surface get about 4x faster (one exact
   /// primitive evaluation instead of a BVH walk), for about 8 ms of build time and 100-300 KB on a
@@ -92,6 +115,8 @@ class Shape {
   const Bvh& bvh() const { return bvh_; }
   /// Per primitive, the half-spaces that ray casts clip against first (parallel to primitives()).
   const std::vector<RayBound>& rayBounds() const { return rayBounds_; }
+  /// The eight-wide BVH of the ray casts, root first (empty with RayTraversal::Binary).
+  const std::vector<WideNode>& wideNodes() const { return wideNodes_; }
   /// True when the candidate grid was built (asked for, and the shape is small enough).
   bool hasCandidateGrid() const { return !cellStart_.empty(); }
   /// Bounds of the solid.
@@ -113,6 +138,8 @@ class Shape {
   float nearest(glm::vec3 p, uint32_t* winner) const;
   // Builds the candidate grid (small shapes only; see shape.cpp).
   void buildGrid();
+  // Collapses bvh_ into wideNodes_.
+  void buildWideBvh();
   // Signed distance of primitive i, or infinity when its bounding sphere shows it cannot beat
   // best.
   float boundedDistance(uint32_t i, glm::vec3 p, float best) const;
@@ -122,6 +149,7 @@ class Shape {
   std::vector<PrimitiveSource> sources_;
   Bvh bvh_;
   std::vector<RayBound> rayBounds_;
+  std::vector<WideNode> wideNodes_;
   Aabb bounds_;
   float tolerance_ = 0.0f;
 
