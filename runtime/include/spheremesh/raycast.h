@@ -4,7 +4,8 @@
 /// quadratic; a round cone is the quadratic of its lateral cone restricted to the band between
 /// its tangent circles plus the two cap spheres (Quilez, "Rounded cone - intersection"; Embree's
 /// round-line intersector); a wedge is the nearest of its two tangent triangles and its three
-/// edge cones (libigl's SphereMeshWedge). Shape casts traverse the shape's BVH front to back.
+/// edge cones (libigl's SphereMeshWedge). Shape casts walk the shape's eight-wide BVH front to back
+/// (Shape::wideNodes(); RayTraversal::Binary walks the binary one, with the same answers).
 ///
 /// Conventions: a ray's direction may have any non-zero length and is normalised, so every
 /// distance is in model units along the unit direction. A ray with a zero (or non-finite)
