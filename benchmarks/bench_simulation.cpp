@@ -96,26 +96,34 @@ void BM_RigidPile(benchmark::State& state) {
   for (auto _ : state) world.step();
   state.counters["contacts"] = world.stats().rigidContacts;
   state.counters["awake"] = world.stats().awakeBodies;
-  // What the pile looks like after the timed steps, so that speed-ups that change the contacts
-  // can be checked for penetration: the deepest overlap of any two bodies (exact primitive-pair
-  // distance) and of any body with the ground, in mm, and the mean height of the centres.
+  // What the pile looks like, so that speed-ups that change the contacts can be checked for
+  // penetration: over 30 more (untimed) steps, the deepest overlap of any two bodies (exact
+  // primitive-pair distance) in each step, its largest and mean value, and the deepest overlap
+  // of any body with the ground, in mm; and the mean height of the centres at the end.
   std::vector<sm::ShapeInstance> placed(n);
-  double deepestPair = 0.0, deepestGround = 0.0, height = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const sm::RigidBody& b = world.body({uint32_t(i)});
-    placed[i] = {b.shape.get(), {b.orientation, b.shapeToWorld(glm::vec3(0.0f)), 1.0f}};
-    for (const sm::Sphere& s : shape->mesh().spheres)
-      deepestGround = std::max(deepestGround, double(s.radius - b.shapeToWorld(s.center).y));
-    height += b.position.y / n;
-  }
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      const sm::RigidBody &a = world.body({uint32_t(i)}), &b = world.body({uint32_t(j)});
-      if (glm::length(a.position - b.position) > a.boundingRadius + b.boundingRadius) continue;
-      if (auto d = sm::distance(placed[i], placed[j], 0.0f))
-        deepestPair = std::max(deepestPair, -double(d->pair.distance));
+  double deepestPair = 0.0, meanDeepestPair = 0.0, deepestGround = 0.0, height = 0.0;
+  for (int step = 0; step < 30; ++step) {
+    world.step();
+    double deepest = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const sm::RigidBody& b = world.body({uint32_t(i)});
+      placed[i] = {b.shape.get(), {b.orientation, b.shapeToWorld(glm::vec3(0.0f)), 1.0f}};
+      for (const sm::Sphere& s : shape->mesh().spheres)
+        deepestGround = std::max(deepestGround, double(s.radius - b.shapeToWorld(s.center).y));
     }
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const sm::RigidBody &a = world.body({uint32_t(i)}), &b = world.body({uint32_t(j)});
+        if (glm::length(a.position - b.position) > a.boundingRadius + b.boundingRadius) continue;
+        if (auto d = sm::distance(placed[i], placed[j], 0.0f))
+          deepest = std::max(deepest, -double(d->pair.distance));
+      }
+    deepestPair = std::max(deepestPair, deepest);
+    meanDeepestPair += deepest / 30.0;
+  }
+  for (int i = 0; i < n; ++i) height += world.body({uint32_t(i)}).position.y / n;
   state.counters["deepest_pair_mm"] = 1e3 * deepestPair;
+  state.counters["mean_deepest_pair_mm"] = 1e3 * meanDeepestPair;
   state.counters["deepest_ground_mm"] = 1e3 * deepestGround;
   state.counters["mean_height_m"] = height;
 }

@@ -756,7 +756,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     // some primitive of the other side can reach (the 1e-5 m spare keeps the cull conservative
     // under rounding, so the contacts found are the same as without it).
     uint32_t reachI = ~0u, reachJ = ~0u;
-    uint64_t pairsIJ = 0;  // bit 8 p + q: primitive p of i and q of j within reach
+    uint64_t pairsIJ = 0, pairsJI = 0;  // bit 8 p + q: primitive p of i, q of j within reach
     if (primFirst[i] != UINT32_MAX && primFirst[j] != UINT32_MAX) {
       static_assert(kSmallShape <= RigidBody::kMaskedPrimitives);
       reachI = reachJ = 0u;
@@ -772,17 +772,21 @@ void PhysicsWorld::detectBodyContacts(float dt) {
             reachI |= 1u << p;
             reachJ |= 1u << q;
             pairsIJ |= uint64_t(1) << (8 * p + q);
+            pairsJI |= uint64_t(1) << (8 * q + p);
           }
         }
       }
       if (reachI == 0u) continue;
     }
     // Shapes of spheres and cones only (small ones): corner spheres both ways plus the exact
-    // interior witnesses of cone pairs, instead of every sample both ways.
+    // interior witnesses of cone pairs, instead of every sample both ways. The witness goes in
+    // both ways too, as a's sphere against b's tangent plane and b's against a's: each plane is
+    // right along its own cone's axis, and the two together hold the contact as it moves
+    // within the step (one way only let the pile sink about twice as deep).
     const bool exact =
         reachI != ~0u && bi.shape->mesh().triangles.empty() && bj.shape->mesh().triangles.empty();
     sampleAgainst(i, j, margin, reachJ, reachI, exact, exact ? pairsIJ : 0);
-    sampleAgainst(j, i, margin, reachI, reachJ, exact, 0);
+    sampleAgainst(j, i, margin, reachI, reachJ, exact, exact ? pairsJI : 0);
   }
   // Bodies against deforming colliders: the samples of the body against the collider's exact
   // distance at the end of the step (its shape now), like a cloth particle; the solver moves the
@@ -1022,11 +1026,13 @@ void PhysicsWorld::integrateBodies(float h) {
       b.linearVelocity += h * settings_.gravity;
       b.linearVelocity *= 1.0f / (1.0f + h * b.linearDamping);
       b.linearVelocity = clampLength(b.linearVelocity, settings_.maxLinearSpeed);
+      // The gyroscopic term in body axes, where the inertia is constant: R (I^-1 (wl x I wl))
+      // with wl = R^T w is the world-frame term, for three products instead of two world
+      // inertia tensors.
       glm::mat3 r = glm::mat3_cast(b.orientation);
-      glm::mat3 inertia = r * b.inertiaLocal * glm::transpose(r);
-      glm::mat3 invInertia = r * b.inverseInertiaLocal * glm::transpose(r);
-      glm::vec3 w = b.angularVelocity;
-      w += h * (invInertia * -glm::cross(w, inertia * w));
+      glm::vec3 wl = glm::transpose(r) * b.angularVelocity;
+      wl += h * (b.inverseInertiaLocal * -glm::cross(wl, b.inertiaLocal * wl));
+      glm::vec3 w = r * wl;
       w *= 1.0f / (1.0f + h * b.angularDamping);
       b.angularVelocity = clampLength(w, settings_.maxAngularSpeed);
     }
@@ -1054,14 +1060,15 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
     RigidBody* b = g.b == kGround ? nullptr : &bodies_[g.b];
     if (!a.movable() && !(b && b->movable())) continue;
     // The bound of ContactGroup since its snapshot; the whole group is skipped when it cannot
-    // have closed the smallest gap, each contact when it cannot have closed that contact's (the
-    // 1e-5 m spare covers rounding in d, so a skip never hides a positive depth: the result is
-    // the same as evaluating it).
+    // have closed the smallest gap, each contact when it cannot have closed that contact's. The
+    // 0.1 mm spare covers rounding in d (1e-5 m was measured too little in the 1000-body pile,
+    // once in 120 steps), so a skip never hides a positive depth: the result is the same as
+    // evaluating it.
     glm::vec3 moved = a.position - g.xA;
     if (b) moved -= b->position - g.xB;
     const float tB = g.carryTurn + (b ? b->sweptAngle - g.turnB : 0.0f);
     const float m = g.carry + glm::length(moved) + a.boundingRadius * (a.sweptAngle - g.turnA);
-    if (!g.deforming && g.minGap > 0.0f && m + (g.reachMax + m) * tB + 1e-5f < g.minGap) continue;
+    if (!g.deforming && g.minGap > 0.0f && m + (g.reachMax + m) * tB + 1e-4f < g.minGap) continue;
     const float sweptA0 = a.sweptDistance, sweptB0 = b ? b->sweptDistance : 0.0f;
     const float turnB0 = b ? b->sweptAngle : 0.0f;
     float lowest = INFINITY, reachMax = 0.0f;
@@ -1070,7 +1077,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       c.lambda = 0.0f;
       const bool deforming = c.collider != kGround;
       if (c.gap > 0.0f && !deforming) {
-        const float closure = m + (c.reach + m) * tB + 1e-5f;
+        const float closure = m + (c.reach + m) * tB + 1e-4f;
         if (closure < c.gap) {
           c.gap -= closure;
           c.reach += m;
