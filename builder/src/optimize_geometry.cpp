@@ -426,6 +426,9 @@ std::vector<BoundarySample> sampleModelBoundary(const Model& model, size_t count
   for (const Elem& e : model.elems) geoms.push_back(makeGeom(model.spheres, e));
   dvec3 lo(INFINITY), hi(-INFINITY);
   for (const ElemGeom& g : geoms) lo = glm::min(lo, g.bc - g.br), hi = glm::max(hi, g.bc + g.br);
+  // The runtime's boundary sampler (and so the assessment) calls a point hidden only when it is
+  // deeper than 1e-5 of the diagonal; a stricter test here leaves near-tangent surfaces that the
+  // assessment counts unsampled, and the search then grows spikes there that it cannot see.
   const double tol = geoms.empty() ? 0.0 : 1e-5 * glm::length(hi - lo);
   return sampleParts(geoms, {}, count, seed, tol);
 }
