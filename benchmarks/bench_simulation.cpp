@@ -80,10 +80,8 @@ void BM_AnimatedClothOnSphereMesh(benchmark::State& state) {
 }
 BENCHMARK(BM_AnimatedClothOnSphereMesh)->Unit(benchmark::kMillisecond)->Iterations(60);
 
-void BM_RigidPile(benchmark::State& state) {
-  const int n = int(state.range(0));
-  sm::PhysicsWorld world;
-  auto shape = std::make_shared<const sm::Shape>(starMesh());
+// The pile of BM_RigidPile, built and warmed up the same way.
+void buildPile(sm::PhysicsWorld& world, int n, const std::shared_ptr<const sm::Shape>& shape) {
   for (int i = 0; i < n; ++i) {
     sm::RigidBodyDef d;
     d.shape = shape;
@@ -93,17 +91,35 @@ void BM_RigidPile(benchmark::State& state) {
     world.createBody(d);
   }
   for (int i = 0; i < 60; ++i) world.step();  // 1 s: the lower layers have landed
+}
+
+void BM_RigidPile(benchmark::State& state) {
+  const int n = int(state.range(0));
+  sm::PhysicsWorld world;
+  auto shape = std::make_shared<const sm::Shape>(starMesh());
+  buildPile(world, n, shape);
   for (auto _ : state) world.step();
   state.counters["contacts"] = world.stats().rigidContacts;
   state.counters["awake"] = world.stats().awakeBodies;
-  // What the pile looks like, so that speed-ups that change the contacts can be checked for
-  // penetration: over 30 more (untimed) steps, the deepest overlap of any two bodies (exact
-  // primitive-pair distance) in each step, its largest and mean value, and the deepest overlap
-  // of any body with the ground, in mm; and the mean height of the centres at the end.
+}
+BENCHMARK(BM_RigidPile)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(30);
+
+// What BM_RigidPile's steps do to the pile, so that speed-ups that change the contacts can be
+// checked for penetration: over the same 30 steps, the deepest overlap of any two bodies (exact
+// primitive-pair distance, pair_query.h) after each step, its largest and mean value, and the
+// deepest overlap of any body with the ground, in mm; the mean height of the centres at the
+// end. The time is that of the check, not of the steps.
+void BM_RigidPileOverlap(benchmark::State& state) {
+  const int n = int(state.range(0));
+  sm::PhysicsWorld world;
+  auto shape = std::make_shared<const sm::Shape>(starMesh());
+  buildPile(world, n, shape);
   std::vector<sm::ShapeInstance> placed(n);
-  double deepestPair = 0.0, meanDeepestPair = 0.0, deepestGround = 0.0, height = 0.0;
-  for (int step = 0; step < 30; ++step) {
+  double deepestPair = 0.0, meanDeepestPair = 0.0, deepestGround = 0.0;
+  int steps = 0;
+  for (auto _ : state) {
     world.step();
+    ++steps;
     double deepest = 0.0;
     for (int i = 0; i < n; ++i) {
       const sm::RigidBody& b = world.body({uint32_t(i)});
@@ -119,15 +135,16 @@ void BM_RigidPile(benchmark::State& state) {
           deepest = std::max(deepest, -double(d->pair.distance));
       }
     deepestPair = std::max(deepestPair, deepest);
-    meanDeepestPair += deepest / 30.0;
+    meanDeepestPair += deepest;
   }
+  double height = 0.0;
   for (int i = 0; i < n; ++i) height += world.body({uint32_t(i)}).position.y / n;
   state.counters["deepest_pair_mm"] = 1e3 * deepestPair;
-  state.counters["mean_deepest_pair_mm"] = 1e3 * meanDeepestPair;
+  state.counters["mean_deepest_pair_mm"] = 1e3 * meanDeepestPair / std::max(steps, 1);
   state.counters["deepest_ground_mm"] = 1e3 * deepestGround;
   state.counters["mean_height_m"] = height;
 }
-BENCHMARK(BM_RigidPile)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(30);
+BENCHMARK(BM_RigidPileOverlap)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(30);
 
 #ifdef SPHEREMESH_HAVE_BULLET
 void BM_BulletRigidPile(benchmark::State& state) {
