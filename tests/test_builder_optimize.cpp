@@ -125,7 +125,10 @@ TEST(Optimize, InverseModeFindsTheFewestSpheres) {
 }
 
 // The seed paper's foot at the hand-tweaked 14 spheres: better than the reference editor's
-// automatic mode at that count (4.02% / 2.58%, issue 9) on both figures.
+// automatic mode at that count (4.02% / 2.58%, issue 9) on both figures, and, with the topology
+// search (split-merge and element moves), under 1.5% both ways: the collapse, element moves and
+// fit alone stopped at about 1.8%; the paper's hand-tweaked row is 0.85% / 0.87%, the search
+// gets about 1.1-1.3% over seeds 1-3.
 TEST(Optimize, FootBeatsReferenceEditorAtTweakedCount) {
   const std::filesystem::path path = std::filesystem::path(SPHEREMESH_SHARED_MESHES) / "foot.obj";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " absent";
@@ -138,6 +141,9 @@ TEST(Optimize, FootBeatsReferenceEditorAtTweakedCount) {
   const AssessmentResult q = measure(mesh, r.build.mesh, 50000, 7);
   EXPECT_LT(q.meshToSphereMesh.maxPercent, 4.02f);
   EXPECT_LT(q.sphereMeshToMesh.maxPercent, 2.58f);
+  EXPECT_GT(r.optimize.connectivityMoves, 0u);
+  EXPECT_LT(q.meshToSphereMesh.maxPercent, 1.5f);
+  EXPECT_LT(q.sphereMeshToMesh.maxPercent, 1.5f);
 }
 
 }  // namespace

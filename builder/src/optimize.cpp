@@ -1,7 +1,8 @@
 // The optimiser's pipeline (optimize.h): SQEM at a finer resolution, a collapse to the target
-// with the measured two-sided distance as its cost (connectivity_search.cpp), element moves, a
-// final continuous fit (fit.cpp), and a check against the plain SQEM result so that the
-// optimiser never returns something worse than what it was given.
+// with the measured two-sided distance as its cost (connectivity_search.cpp), a topology search
+// at the target count (optimize_search.cpp: split-merge and element moves), a final continuous
+// fit (fit.cpp), and a check measure that picks the best of the stages' results and the plain
+// SQEM result, so that the optimiser never returns something worse than what it was given.
 #include "spheremesh/optimize.h"
 
 #include <algorithm>
@@ -163,11 +164,13 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
     }
     rep.startSpheres = m.spheres.size();
     trace("sqem builds and checks", t0);
-    // The topology search tries many moves, each refitted: it runs on half the samples (its
-    // verdicts are checked below on the dense check measure); the collapse, whose ranking of
-    // pairs decides the structure, and the final fit use them all.
-    detail::Target coarse = detail::makeTarget(mesh, settings.meshSamples / 2,
-                                               settings.boundarySamples / 2, settings.seed);
+    // The topology search tries many moves, each refitted: it runs on half the samples and at
+    // most as many of the vertices (its verdicts are checked below on the dense check measure,
+    // and the worst dense samples join it); the collapse, whose ranking of pairs decides the
+    // structure, and the final fit use them all.
+    detail::Target coarse =
+        detail::makeTarget(mesh, settings.meshSamples / 2, settings.boundarySamples / 2,
+                           settings.seed, settings.meshSamples / 2);
     detail::collapseMeasured(target, m, so, nullptr);
     trace("measured collapse", t0, &target, &m, &mesh);
     rep.collapses = rep.startSpheres - m.spheres.size();

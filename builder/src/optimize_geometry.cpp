@@ -283,7 +283,8 @@ dvec3 boundaryPosition(const std::vector<ElemGeom>& geoms, const BoundarySample&
   return c + r * s.n;
 }
 
-Target makeTarget(const TriangleMesh& mesh, size_t samples, size_t boundarySamples, uint64_t seed) {
+Target makeTarget(const TriangleMesh& mesh, size_t samples, size_t boundarySamples, uint64_t seed,
+                  size_t maxVertices) {
   Target t;
   t.mesh = &mesh;
   t.distance = TriangleMeshDistance(mesh);
@@ -292,8 +293,16 @@ Target makeTarget(const TriangleMesh& mesh, size_t samples, size_t boundarySampl
   t.seed = seed;
   std::vector<char> used(mesh.positions.size(), 0);
   for (const glm::uvec3& f : mesh.triangles) used[f[0]] = used[f[1]] = used[f[2]] = 1;
-  for (size_t i = 0; i < mesh.positions.size(); ++i)
-    if (used[i]) t.points.push_back(dvec3(mesh.positions[i]));
+  const size_t usedCount = size_t(std::count(used.begin(), used.end(), 1));
+  // Above the cap, an even stride through the vertices (deterministic, spread over the mesh).
+  size_t taken = 0, seen = 0;
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    if (!used[i]) continue;
+    if (usedCount <= maxVertices || (seen++ * maxVertices) / usedCount >= taken) {
+      t.points.push_back(dvec3(mesh.positions[i]));
+      ++taken;
+    }
+  }
   for (const SurfacePoint& s : sampleTriangleMesh(mesh, samples, seed))
     t.points.push_back(dvec3(s.position));
   return t;

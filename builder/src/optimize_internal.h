@@ -98,8 +98,10 @@ struct Target {
   uint64_t seed = 1;
 };
 
-// Builds the target: every vertex plus @p samples area-uniform points.
-Target makeTarget(const TriangleMesh& mesh, size_t samples, size_t boundarySamples, uint64_t seed);
+// Builds the target: every vertex (at most @p maxVertices of them, evenly strided) plus
+// @p samples area-uniform points.
+Target makeTarget(const TriangleMesh& mesh, size_t samples, size_t boundarySamples, uint64_t seed,
+                  size_t maxVertices = SIZE_MAX);
 
 // Adds to the target's points the @p keep mesh points farthest from @p model's solid (absolute
 // signed distance) among @p dense fresh area-uniform samples: the inner samples then see the

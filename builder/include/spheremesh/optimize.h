@@ -4,9 +4,11 @@
 /// paper (section 3.2) names what the quadric misses: the surface between spheres, the
 /// connectivity, and being on the boundary rather than on a sphere. This stage measures the real
 /// two-sided distance on samples and optimises it: a collapse from a finer SQEM result whose cost
-/// is the measured error, element moves accepted only when the measured error drops, and a
-/// continuous fit of centres and radii to a smooth surrogate of the max distance (after Tkach et
-/// al. 2016's sphere-mesh fitting, with exact distances both ways).
+/// is the measured error; a search over connectivity and placement at the target count
+/// (split the sphere carrying the worst error and collapse the cheapest pair elsewhere; add
+/// segments and triangles between nearby spheres, drop elements), each move kept only when the
+/// measured error drops; and a continuous fit of centres and radii to a smooth surrogate of the
+/// max distance (after Tkach et al. 2016's sphere-mesh fitting, with exact distances both ways).
 
 #include <cstddef>
 #include <cstdint>
@@ -48,7 +50,7 @@ struct OptimizeReport {
   double baPercent = 0.0;        ///< Returned result, sphere-mesh -> mesh (check).
   size_t startSpheres = 0;       ///< Spheres of the finer SQEM result the search started from.
   size_t collapses = 0;          ///< Measured-cost collapses performed.
-  size_t connectivityMoves = 0;  ///< Element moves accepted.
+  size_t connectivityMoves = 0;  ///< Element and split-merge moves accepted.
   bool keptSqem = false;         ///< True when the plain SQEM result was better and returned.
   double optimizeMs = 0.0;       ///< Time of the optimisation (SQEM builds included).
 };
