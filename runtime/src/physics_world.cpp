@@ -685,6 +685,29 @@ void PhysicsWorld::detectBodyContacts(float dt) {
           p.y - limit > box.max.y || p.z + limit < box.min.z || p.z - limit > box.max.z)
         continue;
       ClosestPoint cp;
+      if (cornersOnly) {
+        // A corner sphere against each primitive of b within reach, not only the nearest: it
+        // is the end of a's cones, and each pair of cones needs its own edge minimum (the
+        // nearest primitive can change within the step, at a hub between two cones, say).
+        for (uint32_t k2 = 0; k2 < candidateCount; ++k2) {
+          const Primitive& prim = prims[candidates[k2]];
+          const Sphere& bs = prim.boundingSphere;
+          const glm::vec3 q = p - bs.center;
+          const float reachPrim = limit + bs.radius;
+          if (glm::dot(q, q) >= reachPrim * reachPrim) continue;
+          cp = closest(prim, p);
+          if (!(cp.distance < limit)) continue;
+          c.sampleLocal = s.center;
+          c.sampleRadius = s.radius;
+          c.anchor = cp.point - b.localCenter;
+          c.normal = cp.normal;
+          c.gap = cp.distance - s.radius;
+          c.reach = glm::length(p - b.localCenter);
+          minGap = std::min(minGap, c.gap);
+          bodyContacts_.push_back(c);
+        }
+        continue;
+      }
       if (small ? !nearestSmall(shape, candidates, candidateCount, p, limit, &cp)
                 : !nearestWithin(shape, p, limit, &cp, nullptr))
         continue;
@@ -699,7 +722,8 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     }
     // Between shapes without triangles the interior samples of a's segments are replaced by the
     // exact interior closest approach of each pair of cones (coneInteriorWitness); the corner
-    // spheres above, both ways, hold every closest approach on an edge of the pair's square.
+    // spheres above (against each cone), both ways, hold every closest approach on an edge of
+    // the pair's square.
     // The witness becomes a sample: the interpolated sphere of a's cone at s, against b's cone.
     // witnessPairs: bit 8 pa + pb for each pair of primitives whose bounding spheres come
     // within the margin (from the pair cull; no witness outside them can be within it).

@@ -17,9 +17,10 @@
 ///    hulls of its corner spheres, so its support point along -n is at a corner sphere: testing
 ///    every corner sphere is exact and gives the whole manifold of a resting face.
 ///  - Body vs body, both small shapes of spheres and round cones only (no triangles): each
-///    body's corner spheres against the other's exact signed distance, plus, per pair of cones,
-///    their exact closest approach where it lies inside both axes (closed form). The gap of the
-///    pair is convex over the two axis parameters, so these cover every pair's minimum: exact.
+///    body's corner spheres against each primitive of the other within reach, plus, per pair
+///    of cones, their exact closest approach where it lies inside both axes (closed form), both
+///    ways (each body's sphere against the other's tangent plane). The gap of a pair of cones is
+///    convex over the two axis parameters, so these cover every pair's minimum: exact.
 ///  - Body vs body otherwise (and vs static scenery): the collision spheres of each (its spheres
 ///    plus interpolated spheres sampled along segments and over triangles, RigidBody::samples)
 ///    against the other's exact signed distance, both ways. Sampling misses at most the valley
