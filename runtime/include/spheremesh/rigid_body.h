@@ -4,7 +4,9 @@
 /// state it integrates (XPBD rigid bodies, Müller, Macklin, Chentanez, Jeschke, Kim 2020,
 /// "Detailed Rigid Body Simulation with Extended Position Based Dynamics") and the collision
 /// spheres sampled from the shape that its narrow phase tests against other shapes' exact
-/// signed distance.
+/// signed distance (all of them where a shape has triangles; only the corner spheres between
+/// shapes of spheres and cones, which also get the exact closest approach of each pair of
+/// cones: see physics_world.h).
 
 #include <cstdint>
 #include <memory>
