@@ -162,10 +162,6 @@ struct SearchOptions {
 void collapseMeasured(const Target& target, Model& model, const SearchOptions& options,
                       std::vector<Model>* snapshots);
 
-// Tries element moves at a fixed sphere count (drop an element, a triangle to its segments, a
-// segment to a triangle with a neighbour); keeps each that lowers the sampled error.
-int improveConnectivity(const Target& target, Model& model, const SearchOptions& options);
-
 // How the topology search (optimize_search.cpp) runs; every limit is a count, so the result does
 // not depend on the machine.
 struct TopologyOptions {

@@ -29,7 +29,8 @@ const char* kHelp =
     "  --no-radius-bound   do not cap radii by the per-vertex bound\n"
     "  --optimize          after SQEM, optimise connectivity, centres and radii on the measured\n"
     "                      two-sided distance (collapse from 2x the target with measured cost,\n"
-    "                      element moves, continuous fit); never worse than SQEM alone\n"
+    "                      a topology search of element and split-merge moves, continuous\n"
+    "                      fit); never worse than SQEM alone\n"
     "  --max-hausdorff P   the fewest spheres whose two-sided Hausdorff distance stays under\n"
     "                      P percent of the bounding-box diagonal (implies --optimize)\n"
     "  --seed S            seed of the optimiser's samples (default 1)\n"
@@ -160,7 +161,7 @@ int run(const std::vector<std::string>& argv) {
               r.totalMs, r.prepareMs, r.setupMs, r.collapseMs, r.outputMs);
   if (optimize) {
     const OptimizeReport& o = optimized.optimize;
-    std::printf("optimized  from %zu spheres: %zu measured collapses, %zu element moves%s\n",
+    std::printf("optimized  from %zu spheres: %zu measured collapses, %zu topology moves%s\n",
                 o.startSpheres, o.collapses, o.connectivityMoves,
                 o.keptSqem ? " (SQEM alone was better: kept)" : "");
     std::printf("           check %.2f%% / %.2f%% (SQEM alone %.2f%% / %.2f%%)\n", o.abPercent,
