@@ -23,91 +23,6 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// The current model measured on the samples, ready for local evaluation of moves.
-struct State {
-  Model model;  // canonical
-  std::vector<ElemGeom> geoms;
-  std::vector<double> pointD;  // signed distance of each mesh point to the solid
-  std::vector<uint32_t> pointElem;
-  std::vector<dvec3> bPos;  // boundary samples
-  std::vector<double> bD;   // their distance to the mesh
-  std::vector<uint32_t> bElem;
-};
-
-// Score of a model from its sample distances: the sampled two-sided max, plus a small share of
-// 4-means both ways so that moves that do not change the max still rank by how much they help.
-struct Score {
-  double maxA = 0.0, maxB = 0.0, sumA = 0.0, sumB = 0.0;
-  size_t nA = 0, nB = 0;
-  void addA(double d) {
-    d = std::abs(d);
-    maxA = std::max(maxA, d);
-    const double d2 = d * d;
-    sumA += d2 * d2;
-    ++nA;
-  }
-  void addB(double d) {
-    maxB = std::max(maxB, d);
-    const double d2 = d * d;
-    sumB += d2 * d2;
-    ++nB;
-  }
-  // The largest distance among the samples a move changed (mesh points whose distance
-  // moved, boundary samples of the new elements).
-  double local = 0.0;
-  double means() const {
-    const double ma = nA ? std::pow(sumA / double(nA), 0.25) : 0.0;
-    const double mb = nB ? std::pow(sumB / double(nB), 0.25) : 0.0;
-    return ma + mb;
-  }
-  // For accepting a move: the two-sided max it leaves.
-  double value() const { return std::max(maxA, maxB) + 0.1 * means(); }
-  // For ranking collapses: the damage where the collapse acts. Ranking by the global max would
-  // make every collapse that stays under the current worst error look free (so the greedy
-  // would spend detail it needs later, e.g. the camel's tail); the local max is the measured
-  // analogue of the quadric cost of TGB13.
-  double collapseCost() const { return local + 0.1 * means(); }
-};
-
-double nearestAll(const std::vector<ElemGeom>& geoms, const dvec3& p, uint32_t* which,
-                  const std::vector<char>* skip = nullptr, double bound = INFINITY) {
-  double best = bound;
-  uint32_t arg = UINT32_MAX;
-  for (uint32_t e = 0; e < geoms.size(); ++e) {
-    if (skip && (*skip)[e]) continue;
-    const ElemGeom& g = geoms[e];
-    if (glm::length(p - g.bc) - g.br >= best) continue;
-    const double d = elemDistance(g, p);
-    if (d < best) best = d, arg = e;
-  }
-  if (which) *which = arg;
-  return best;
-}
-
-State makeState(const Target& target, const Model& input, uint64_t seed) {
-  State s;
-  s.model = canonicalModel(input);
-  for (const Elem& e : s.model.elems) s.geoms.push_back(makeGeom(s.model.spheres, e));
-  s.pointD.resize(target.points.size());
-  s.pointElem.resize(target.points.size());
-  for (size_t i = 0; i < target.points.size(); ++i)
-    s.pointD[i] = nearestAll(s.geoms, target.points[i], &s.pointElem[i]);
-  for (const BoundarySample& b : sampleModelBoundary(s.model, target.boundarySamples, seed)) {
-    const dvec3 pos = boundaryPosition(s.geoms, b);
-    s.bPos.push_back(pos);
-    s.bD.push_back(target.distance.distance(glm::vec3(pos)));
-    s.bElem.push_back(b.elem);
-  }
-  return s;
-}
-
-Score currentScore(const State& s) {
-  Score sc;
-  for (double d : s.pointD) sc.addA(d);
-  for (double d : s.bD) sc.addB(d);
-  return sc;
-}
-
 // A move: the elements in `removed` go, `added` (over `spheres`, which may differ from the
 // state's spheres only at spheres no kept element uses) come in.
 struct Move {
@@ -116,7 +31,7 @@ struct Move {
   std::vector<Elem> added;
 };
 
-Score evaluate(const Target& target, const State& s, const Move& mv, size_t newSamples,
+Score evaluate(const Target& target, const Measured& s, const Move& mv, size_t newSamples,
                uint64_t seed) {
   std::vector<ElemGeom> added;
   for (const Elem& e : mv.added) added.push_back(makeGeom(mv.spheres, e));
@@ -174,7 +89,7 @@ Score evaluate(const Target& target, const State& s, const Move& mv, size_t newS
 }
 
 // The collapse of sphere j into sphere i as a move; the merged sphere replaces i.
-Move collapseMove(const State& s, uint32_t i, uint32_t j, const glm::dvec4& merged) {
+Move collapseMove(const Measured& s, uint32_t i, uint32_t j, const glm::dvec4& merged) {
   Move mv;
   mv.spheres = s.model.spheres;
   mv.spheres[i] = merged;
@@ -232,12 +147,12 @@ void collapseMeasured(const Target& target, Model& model, const SearchOptions& o
     const bool inverse = options.maxHausdorff > 0.0;
     if (!inverse && count <= std::max<size_t>(1, options.targetSpheres)) break;
     if (count <= 1) break;
-    const State s = makeState(target, model, target.seed + 31 * (++step));
+    const Measured s = measureModel(target, model, target.seed + 31 * (++step));
     if (inverse) {
       // The error grows as spheres go, but not strictly (each step refits): once under the
       // bound, stop at the second step in a row above it; before that, keep collapsing (a fine
       // SQEM start can be worse than a coarser fitted model, e.g. on a capsule).
-      const Score now = currentScore(s);
+      const Score now = scoreOf(s);
       if (std::max(now.maxA, now.maxB) > options.maxHausdorff) {
         if (underBound && ++overInARow >= 2) break;
       } else {

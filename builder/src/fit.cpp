@@ -25,20 +25,6 @@ namespace {
 
 using dvec3 = glm::dvec3;
 
-// Nearest element to p among all, by signed distance, with bounding-sphere culling.
-double nearestAll(const std::vector<ElemGeom>& geoms, const dvec3& p, uint32_t* which) {
-  double best = INFINITY;
-  uint32_t arg = 0;
-  for (uint32_t e = 0; e < geoms.size(); ++e) {
-    const ElemGeom& g = geoms[e];
-    if (glm::length(p - g.bc) - g.br >= best) continue;
-    const double d = elemDistance(g, p);
-    if (d < best) best = d, arg = e;
-  }
-  if (which) *which = arg;
-  return best;
-}
-
 class Objective {
  public:
   Objective(const Target& target, const Model& model, const std::vector<BoundarySample>& boundary,

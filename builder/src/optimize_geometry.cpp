@@ -461,4 +461,44 @@ Model canonicalModel(const Model& model) {
   return toModel(toSphereMesh(model));
 }
 
+double nearestAll(const std::vector<ElemGeom>& geoms, const glm::dvec3& p, uint32_t* which,
+                  const std::vector<char>* skip, double bound) {
+  double best = bound;
+  uint32_t arg = UINT32_MAX;
+  for (uint32_t e = 0; e < geoms.size(); ++e) {
+    if (skip && (*skip)[e]) continue;
+    const ElemGeom& g = geoms[e];
+    if (glm::length(p - g.bc) - g.br >= best) continue;
+    const double d = elemDistance(g, p);
+    if (d < best) best = d, arg = e;
+  }
+  if (which) *which = arg;
+  return best;
+}
+
+Measured measureModel(const Target& target, const Model& model, uint64_t seed) {
+  Measured s;
+  s.model = canonicalModel(model);
+  for (const Elem& e : s.model.elems) s.geoms.push_back(makeGeom(s.model.spheres, e));
+  s.pointD.resize(target.points.size());
+  s.pointElem.resize(target.points.size());
+  for (size_t i = 0; i < target.points.size(); ++i)
+    s.pointD[i] = nearestAll(s.geoms, target.points[i], &s.pointElem[i]);
+  s.bSample = sampleModelBoundary(s.model, target.boundarySamples, seed);
+  for (const BoundarySample& b : s.bSample) {
+    const glm::dvec3 pos = boundaryPosition(s.geoms, b);
+    s.bPos.push_back(pos);
+    s.bD.push_back(target.distance.distance(glm::vec3(pos)));
+    s.bElem.push_back(b.elem);
+  }
+  return s;
+}
+
+Score scoreOf(const Measured& s) {
+  Score sc;
+  for (double d : s.pointD) sc.addA(d);
+  for (double d : s.bD) sc.addB(d);
+  return sc;
+}
+
 }  // namespace spheremesh::detail

@@ -5,7 +5,9 @@
 // follows from them by the envelope theorem), the sample sets both ways, the continuous fit
 // (fit.cpp) and the connectivity search (connectivity_search.cpp).
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -122,6 +124,66 @@ std::vector<BoundarySample> sampleParts(const std::vector<ElemGeom>& geoms,
 double partwiseMaxDistance(const Target& target, const Model& model, int perPart, uint64_t seed);
 // Area-uniform boundary samples of @p model, parameterised by element.
 std::vector<BoundarySample> sampleModelBoundary(const Model& model, size_t count, uint64_t seed);
+
+// A model measured on a target's samples, ready for local evaluation of moves (the measured
+// collapse and the topology search both start from one).
+struct Measured {
+  Model model;  // canonical
+  std::vector<ElemGeom> geoms;
+  std::vector<double> pointD;           // signed distance of each mesh point to the solid
+  std::vector<uint32_t> pointElem;      // the element nearest each mesh point
+  std::vector<BoundarySample> bSample;  // boundary samples of the model
+  std::vector<glm::dvec3> bPos;         // their positions
+  std::vector<double> bD;               // their distance to the mesh
+  std::vector<uint32_t> bElem;          // their elements
+};
+
+// Distance from @p p to the nearest of @p geoms not flagged in @p skip, if under @p bound (else
+// bound), and in @p which that element's index (UINT32_MAX when none is under bound).
+double nearestAll(const std::vector<ElemGeom>& geoms, const glm::dvec3& p, uint32_t* which,
+                  const std::vector<char>* skip = nullptr, double bound = INFINITY);
+
+// @p model canonicalised and measured on @p target's mesh points and on boundary samples drawn
+// with @p seed.
+Measured measureModel(const Target& target, const Model& model, uint64_t seed);
+
+// Score of a model from its sample distances: the sampled two-sided max, plus a small share of
+// 4-means both ways so that moves that do not change the max still rank by how much they help.
+struct Score {
+  double maxA = 0.0, maxB = 0.0, sumA = 0.0, sumB = 0.0;
+  size_t nA = 0, nB = 0;
+  void addA(double d) {
+    d = std::abs(d);
+    maxA = std::max(maxA, d);
+    const double d2 = d * d;
+    sumA += d2 * d2;
+    ++nA;
+  }
+  void addB(double d) {
+    maxB = std::max(maxB, d);
+    const double d2 = d * d;
+    sumB += d2 * d2;
+    ++nB;
+  }
+  // The largest distance among the samples a move changed (mesh points whose distance
+  // moved, boundary samples of the new elements).
+  double local = 0.0;
+  double means() const {
+    const double ma = nA ? std::pow(sumA / double(nA), 0.25) : 0.0;
+    const double mb = nB ? std::pow(sumB / double(nB), 0.25) : 0.0;
+    return ma + mb;
+  }
+  // For accepting a move: the two-sided max it leaves.
+  double value() const { return std::max(maxA, maxB) + 0.1 * means(); }
+  // For ranking collapses: the damage where the collapse acts. Ranking by the global max would
+  // make every collapse that stays under the current worst error look free (so the greedy
+  // would spend detail it needs later, e.g. the camel's tail); the local max is the measured
+  // analogue of the quadric cost of TGB13.
+  double collapseCost() const { return local + 0.1 * means(); }
+};
+
+// The score of @p s's own samples.
+Score scoreOf(const Measured& s);
 
 // How the continuous fit runs.
 struct FitOptions {
