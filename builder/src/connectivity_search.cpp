@@ -31,61 +31,10 @@ struct Move {
   std::vector<Elem> added;
 };
 
+// The score @p mv would leave (evaluateMove() over the move's own spheres).
 Score evaluate(const Target& target, const Measured& s, const Move& mv, size_t newSamples,
                uint64_t seed) {
-  std::vector<ElemGeom> added;
-  for (const Elem& e : mv.added) added.push_back(makeGeom(mv.spheres, e));
-  // One sphere around every added element: most points are farther from it than from the
-  // solid, and skip the added elements at once.
-  // (No elements added, no sphere: the box would be empty and its centre inf - inf.)
-  dvec3 allC(0.0);
-  double allR = 0.0;
-  if (!added.empty()) {
-    dvec3 lo(INFINITY), hi(-INFINITY);
-    for (const ElemGeom& g : added) lo = glm::min(lo, g.bc - g.br), hi = glm::max(hi, g.bc + g.br);
-    allC = 0.5 * (lo + hi);
-    for (const ElemGeom& g : added) allR = std::max(allR, glm::length(g.bc - allC) + g.br);
-  }
-  Score sc;
-  for (size_t i = 0; i < target.points.size(); ++i) {
-    const dvec3& p = target.points[i];
-    const bool lost = mv.removed[s.pointElem[i]];
-    double d = lost ? INFINITY : s.pointD[i];
-    if (!added.empty() && glm::length(p - allC) - allR < d)
-      for (const ElemGeom& g : added) {
-        if (glm::length(p - g.bc) - g.br >= d) continue;
-        d = std::min(d, elemDistance(g, p));
-      }
-    if (lost) d = std::min(d, nearestAll(s.geoms, p, nullptr, &mv.removed, d));
-    if (lost || d != s.pointD[i]) sc.local = std::max(sc.local, std::abs(d));
-    sc.addA(d);
-  }
-  const double tol = 1e-5 * target.diagonal;
-  for (size_t i = 0; i < s.bPos.size(); ++i) {
-    if (mv.removed[s.bElem[i]]) continue;
-    bool hidden = false;
-    for (const ElemGeom& g : added) {
-      if (glm::length(s.bPos[i] - g.bc) - g.br >= -tol) continue;
-      if (elemDistance(g, s.bPos[i]) < -tol) {
-        hidden = true;
-        break;
-      }
-    }
-    if (!hidden) sc.addB(s.bD[i]);
-  }
-  if (!mv.added.empty()) {
-    // The new elements' boundary, minus what the kept elements hold.
-    std::vector<ElemGeom> kept;
-    kept.reserve(s.geoms.size());
-    for (size_t e = 0; e < s.geoms.size(); ++e)
-      if (!mv.removed[e]) kept.push_back(s.geoms[e]);
-    for (const BoundarySample& b : sampleParts(added, kept, newSamples, seed, tol)) {
-      const double d = target.distance.distance(glm::vec3(boundaryPosition(added, b)));
-      sc.local = std::max(sc.local, d);
-      sc.addB(d);
-    }
-  }
-  return sc;
+  return evaluateMove(target, s, mv.spheres, mv.removed, mv.added, newSamples, seed);
 }
 
 // The collapse of sphere j into sphere i as a move; the merged sphere replaces i.

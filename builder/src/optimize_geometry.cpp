@@ -501,4 +501,64 @@ Score scoreOf(const Measured& s) {
   return sc;
 }
 
+Score evaluateMove(const Target& target, const Measured& s, const std::vector<glm::dvec4>& spheres,
+                   const std::vector<char>& removed, const std::vector<Elem>& addedElems,
+                   size_t newSamples, uint64_t seed) {
+  std::vector<ElemGeom> added;
+  for (const Elem& e : addedElems) added.push_back(makeGeom(spheres, e));
+  // One sphere around every added element: most points are farther from it than from the
+  // solid, and skip the added elements at once. (No elements added, no sphere: the box would be
+  // empty and its centre inf - inf.)
+  dvec3 allC(0.0);
+  double allR = -INFINITY;
+  if (!added.empty()) {
+    dvec3 lo(INFINITY), hi(-INFINITY);
+    for (const ElemGeom& g : added) lo = glm::min(lo, g.bc - g.br), hi = glm::max(hi, g.bc + g.br);
+    allC = 0.5 * (lo + hi);
+    allR = 0.0;
+    for (const ElemGeom& g : added) allR = std::max(allR, glm::length(g.bc - allC) + g.br);
+  }
+  Score sc;
+  for (size_t i = 0; i < target.points.size(); ++i) {
+    const dvec3& p = target.points[i];
+    const bool lost = removed[s.pointElem[i]];
+    double d = lost ? INFINITY : s.pointD[i];
+    if (!added.empty() && glm::length(p - allC) - allR < d)
+      for (const ElemGeom& g : added) {
+        if (glm::length(p - g.bc) - g.br >= d) continue;
+        d = std::min(d, elemDistance(g, p));
+      }
+    if (lost) d = std::min(d, nearestAll(s.geoms, p, nullptr, &removed, d));
+    if (lost || d != s.pointD[i]) sc.local = std::max(sc.local, std::abs(d));
+    sc.addA(d);
+  }
+  const double tol = 1e-5 * target.diagonal;
+  for (size_t i = 0; i < s.bPos.size(); ++i) {
+    if (removed[s.bElem[i]]) continue;
+    bool hidden = false;
+    if (!added.empty() && glm::length(s.bPos[i] - allC) - allR < -tol)
+      for (const ElemGeom& g : added) {
+        if (glm::length(s.bPos[i] - g.bc) - g.br >= -tol) continue;
+        if (elemDistance(g, s.bPos[i]) < -tol) {
+          hidden = true;
+          break;
+        }
+      }
+    if (!hidden) sc.addB(s.bD[i]);
+  }
+  if (!added.empty()) {
+    // The new elements' boundary, minus what the kept elements hold.
+    std::vector<ElemGeom> kept;
+    kept.reserve(s.geoms.size());
+    for (size_t e = 0; e < s.geoms.size(); ++e)
+      if (!removed[e]) kept.push_back(s.geoms[e]);
+    for (const BoundarySample& b : sampleParts(added, kept, newSamples, seed, tol)) {
+      const double d = target.distance.distance(glm::vec3(boundaryPosition(added, b)));
+      sc.local = std::max(sc.local, d);
+      sc.addB(d);
+    }
+  }
+  return sc;
+}
+
 }  // namespace spheremesh::detail

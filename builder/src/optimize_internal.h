@@ -185,6 +185,16 @@ struct Score {
 // The score of @p s's own samples.
 Score scoreOf(const Measured& s);
 
+// The score of @p s after a move, evaluated locally: the elements flagged in @p removed go and
+// @p added (over @p spheres, which may differ from the model's only at spheres no kept element
+// uses) come in. Mesh points re-measured where they lost their element or the added ones come
+// nearer; boundary samples dropped with their element or when an added element hides them; the
+// added elements' own boundary sampled (@p newSamples, @p seed). Score::local is the largest
+// distance among the samples the move changed.
+Score evaluateMove(const Target& target, const Measured& s, const std::vector<glm::dvec4>& spheres,
+                   const std::vector<char>& removed, const std::vector<Elem>& added,
+                   size_t newSamples, uint64_t seed);
+
 // How the continuous fit runs.
 struct FitOptions {
   int outerIterations = 4;   // resample the boundary and rebuild candidate lists this often

@@ -39,57 +39,10 @@ struct ElemMove {
   std::vector<Elem> added;
 };
 
+// The score @p mv would leave (evaluateMove() over the measured model's spheres).
 Score evaluate(const Target& target, const Measured& s, const ElemMove& mv, size_t newSamples,
                uint64_t seed) {
-  std::vector<ElemGeom> added;
-  for (const Elem& e : mv.added) added.push_back(makeGeom(s.model.spheres, e));
-  // One sphere around all added elements culls most points at once (none without elements).
-  dvec3 allC(0.0);
-  double allR = -INFINITY;
-  if (!added.empty()) {
-    dvec3 lo(INFINITY), hi(-INFINITY);
-    for (const ElemGeom& g : added) lo = glm::min(lo, g.bc - g.br), hi = glm::max(hi, g.bc + g.br);
-    allC = 0.5 * (lo + hi);
-    allR = 0.0;
-    for (const ElemGeom& g : added) allR = std::max(allR, glm::length(g.bc - allC) + g.br);
-  }
-  Score sc;
-  for (size_t i = 0; i < target.points.size(); ++i) {
-    const dvec3& p = target.points[i];
-    const bool lost = mv.removed[s.pointElem[i]];
-    double d = lost ? INFINITY : s.pointD[i];
-    if (!added.empty() && glm::length(p - allC) - allR < d)
-      for (const ElemGeom& g : added) {
-        if (glm::length(p - g.bc) - g.br >= d) continue;
-        d = std::min(d, elemDistance(g, p));
-      }
-    if (lost) d = std::min(d, nearestAll(s.geoms, p, nullptr, &mv.removed, d));
-    sc.addA(d);
-  }
-  const double tol = 1e-5 * target.diagonal;
-  for (size_t i = 0; i < s.bPos.size(); ++i) {
-    if (mv.removed[s.bElem[i]]) continue;
-    bool hidden = false;
-    if (!added.empty() && glm::length(s.bPos[i] - allC) - allR < -tol)
-      for (const ElemGeom& g : added) {
-        if (glm::length(s.bPos[i] - g.bc) - g.br >= -tol) continue;
-        if (elemDistance(g, s.bPos[i]) < -tol) {
-          hidden = true;
-          break;
-        }
-      }
-    if (!hidden) sc.addB(s.bD[i]);
-  }
-  if (!added.empty()) {
-    // The new elements' boundary, minus what the kept elements hold.
-    std::vector<ElemGeom> kept;
-    kept.reserve(s.geoms.size());
-    for (size_t e = 0; e < s.geoms.size(); ++e)
-      if (!mv.removed[e]) kept.push_back(s.geoms[e]);
-    for (const BoundarySample& b : sampleParts(added, kept, newSamples, seed, tol))
-      sc.addB(target.distance.distance(glm::vec3(boundaryPosition(added, b))));
-  }
-  return sc;
+  return evaluateMove(target, s, s.model.spheres, mv.removed, mv.added, newSamples, seed);
 }
 
 // Sorted corner set of an element, for duplicate and containment tests.
