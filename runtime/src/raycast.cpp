@@ -58,6 +58,12 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
+#if SPHEREMESH_RAY_AVX
+// Whether this CPU runs the AVX forms (node tests, half-space clipping), detected once at start-up
+// rather than behind a guard on every call (cpu_init first: this runs from a static initialiser).
+const bool kCpuHasAvx = (__builtin_cpu_init(), __builtin_cpu_supports("avx"));
+#endif
+
 // Which piece of a primitive's boundary a crossing lies on, so that the hit normal comes from
 // that piece's formula rather than a closest-point query.
 enum Piece : uint8_t {
@@ -529,8 +535,7 @@ inline bool entryBound(const Primitive& prim, const RayBound& rb, const Prepared
   // follow no pattern a predictor could learn.
   if (rb.count > 0) {
 #if SPHEREMESH_RAY_AVX
-    static const bool avx = __builtin_cpu_supports("avx");
-    if (avx) {
+    if (kCpuHasAvx) {
       if (!clipAvx(rb, q, r.d, lo, hi)) return false;
     } else
 #endif
@@ -678,6 +683,17 @@ struct FirstEntry {
     head = count = 0;
   }
 
+  // The walk's answer: the waiting candidates tested, then the winner (kNoPrimitive when the
+  // origin is inside or nothing was hit) with its entry in @p bestOut and piece in @p pieceOut.
+  uint32_t finish(float& bestOut, uint8_t& pieceOut, bool& insideOut) {
+    if (!inside && waiting()) flush(kInf);
+    insideOut = inside;
+    if (inside) return kNoPrimitive;
+    bestOut = best;
+    pieceOut = piece;
+    return winner;
+  }
+
   // One primitive whose box the ray enters at @p tbox: clipped by its half-spaces, then waiting
   // for its exact test (closest hit), or tested at once (@p any: the first hit found wins, in
   // winner). True to stop the walk: inside, or a hit found with @p any.
@@ -715,9 +731,7 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
   const auto& nodes = bvh.nodes();
   const auto& prims = shape.primitives();
   FirstEntry fe(prims, r, shape.boundaryTolerance());
-  best = r.maxT;
-  inside = false;
-  if (nodes.empty()) return kNoPrimitive;
+  if (nodes.empty()) return fe.finish(best, piece, inside);
   struct Entry {
     uint32_t node;
     float t;
@@ -756,12 +770,7 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
     node = stack[top].node;
     tnode = stack[top].t;
   }
-  if (!fe.inside && fe.waiting()) fe.flush(kInf);
-  inside = fe.inside;
-  if (inside) return kNoPrimitive;
-  best = fe.best;
-  piece = fe.piece;
-  return fe.winner;
+  return fe.finish(best, piece, inside);
 }
 
 // The ray's entries into the boxes of @p n's children within [0, tmax]: the lanes it meets (a bit
@@ -788,8 +797,7 @@ __attribute__((target("avx"))) unsigned wideSlabAvx(const WideNode& n, const Pre
 
 unsigned wideSlab(const WideNode& n, const PreparedRay& r, float tmax, float* tn) {
 #if SPHEREMESH_RAY_AVX
-  static const bool avx = __builtin_cpu_supports("avx");
-  if (avx) return wideSlabAvx(n, r, tmax, tn);
+  if (kCpuHasAvx) return wideSlabAvx(n, r, tmax, tn);
 #endif
   unsigned mask = 0;
 #if defined(__SSE2__)
@@ -828,8 +836,6 @@ uint32_t firstEntryWide(const Shape& shape, const PreparedRay& r, bool any, floa
                         uint8_t& piece, bool& inside) {
   const std::vector<WideNode>& wide = shape.wideNodes();
   FirstEntry fe(shape.primitives(), r, shape.boundaryTolerance());
-  best = r.maxT;
-  inside = false;
   struct Entry {
     uint32_t node;
     float t;
@@ -875,13 +881,9 @@ uint32_t firstEntryWide(const Shape& shape, const PreparedRay& r, bool any, floa
     node = stack[top].node;
     tnode = stack[top].t;
   }
-  if (!fe.inside && fe.waiting()) fe.flush(kInf);
-  inside = fe.inside;
-  if (inside) return kNoPrimitive;
-  best = fe.best;
-  piece = fe.piece;
-  return fe.winner;
+  return fe.finish(best, piece, inside);
 }
+
 // The first entry by whichever traversal the shape was compiled for.
 inline uint32_t findFirstEntry(const Shape& shape, const PreparedRay& r, bool any, float& best,
                                uint8_t& piece, bool& inside) {
