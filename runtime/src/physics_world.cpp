@@ -660,6 +660,17 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     const uint32_t sampleCount = cornersOnly ? a.cornerCount : uint32_t(a.samples.size());
     const size_t first = bodyContacts_.size();
     float minGap = INFINITY;
+    // Sample s of a, at p in b's frame, against b's closest point cp.
+    auto addSampleContact = [&](const Sphere& s, glm::vec3 p, const ClosestPoint& cp) {
+      c.sampleLocal = s.center;
+      c.sampleRadius = s.radius;
+      c.anchor = cp.point - b.localCenter;
+      c.normal = cp.normal;
+      c.gap = cp.distance - s.radius;
+      c.reach = glm::length(p - b.localCenter);
+      minGap = std::min(minGap, c.gap);
+      bodyContacts_.push_back(c);
+    };
     for (uint32_t k = 0; k < sampleCount; ++k) {
       if (k % RigidBody::kSampleGroup == 0) {
         if (masked && !(a.groupPrimitives[k / RigidBody::kSampleGroup] & reachableA)) {
@@ -696,29 +707,14 @@ void PhysicsWorld::detectBodyContacts(float dt) {
           const float reachPrim = limit + bs.radius;
           if (glm::dot(q, q) >= reachPrim * reachPrim) continue;
           cp = closest(prim, p);
-          if (!(cp.distance < limit)) continue;
-          c.sampleLocal = s.center;
-          c.sampleRadius = s.radius;
-          c.anchor = cp.point - b.localCenter;
-          c.normal = cp.normal;
-          c.gap = cp.distance - s.radius;
-          c.reach = glm::length(p - b.localCenter);
-          minGap = std::min(minGap, c.gap);
-          bodyContacts_.push_back(c);
+          if (cp.distance < limit) addSampleContact(s, p, cp);
         }
         continue;
       }
       if (small ? !nearestSmall(shape, candidates, candidateCount, p, limit, &cp)
                 : !nearestWithin(shape, p, limit, &cp, nullptr))
         continue;
-      c.sampleLocal = s.center;
-      c.sampleRadius = s.radius;
-      c.anchor = cp.point - b.localCenter;
-      c.normal = cp.normal;
-      c.gap = cp.distance - s.radius;
-      c.reach = glm::length(p - b.localCenter);
-      minGap = std::min(minGap, c.gap);
-      bodyContacts_.push_back(c);
+      addSampleContact(s, p, cp);
     }
     // Between shapes without triangles the interior samples of a's segments are replaced by the
     // exact interior closest approach of each pair of cones (coneInteriorWitness); the corner
