@@ -35,6 +35,7 @@
 #include <exception>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -163,6 +164,17 @@ Stats timeFrames(int frames, int warmUp, Draw&& draw) {
     ms.push_back(msSince(t0));
   }
   return summarize(ms);
+}
+
+// One scene: the first frame counted (it also samples and uploads, so it is not timed), then as
+// many timed frames as @p wanted and the budget allow (warm-up only when frames are quick).
+template <typename Draw>
+std::pair<Work, Stats> measureScene(bool statistics, int wanted, double budgetMs, Draw&& draw) {
+  auto t0 = Clock::now();
+  Work w = countWork(statistics, draw);
+  glFinish();
+  const double firstMs = msSince(t0);
+  return {w, timeFrames(framesWithin(wanted, budgetMs, firstMs), firstMs < 1000 ? 2 : 0, draw)};
 }
 
 std::string millions(uint64_t n) {
@@ -345,12 +357,7 @@ int run(const Args& args) {
         };
         // The first frame samples and uploads (a still view does not re-sample after it); it
         // is counted, not timed.
-        auto t0 = Clock::now();
-        Work w = countWork(statistics, frame);
-        glFinish();
-        double firstMs = msSince(t0);
-        Stats t =
-            timeFrames(framesWithin(args.frames, budgetMs, firstMs), firstMs < 1000 ? 2 : 0, frame);
+        const auto [w, t] = measureScene(statistics, args.frames, budgetMs, frame);
         printRow(
             std::string(blend == 0.0f ? "boundary" : "structure") + (withMesh ? " + mesh" : ""),
             prims, spheres.instanceCount(), t, w);
@@ -375,12 +382,7 @@ int run(const Args& args) {
       vw::clearViewport(vp, glm::vec4(0.15f, 0.16f, 0.19f, 1.0f));
       points.draw(vw::makeFrame(camera, vp), style);
     };
-    auto t0 = Clock::now();
-    Work w = countWork(statistics, frame);
-    glFinish();
-    double firstMs = msSince(t0);
-    Stats t =
-        timeFrames(framesWithin(args.frames, budgetMs, firstMs), firstMs < 1000 ? 2 : 0, frame);
+    const auto [w, t] = measureScene(statistics, args.frames, budgetMs, frame);
     printRow("point cloud (splats)", 0, positions.size(), t, w);
   }
 
