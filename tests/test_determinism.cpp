@@ -44,7 +44,7 @@ TEST(Determinism, RigidSceneHashIsPinned) {
   uint64_t a = run(sm::demo::Scene::Rigid, 120), b = run(sm::demo::Scene::Rigid, 120);
   std::printf("rigid hash %016llx\n", (unsigned long long)a);
   EXPECT_EQ(a, b);
-  EXPECT_EQ(a, 0x3dc3929ccc9ffd7aull);
+  EXPECT_EQ(a, 0x6578f9491cdbdf8eull);
 }
 
 TEST(Determinism, DifferentInputGivesADifferentHash) {

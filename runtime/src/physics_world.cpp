@@ -8,6 +8,7 @@
 #include "spheremesh/physics_world.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <numeric>
@@ -622,8 +623,62 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     if (ib != kGround) g.xB = bodies_[ib].position;
     contactGroups_.push_back(g);
   };
+  // The interior closest approach of each pair of cones of bodies i and j whose bounding spheres
+  // come within the margin (pairs: bit 8 p + q for primitive p of i, q of j), as a contact each
+  // way: the interpolated sphere of i's cone at s against the tangent plane of j's cone at t
+  // (into ij), and j's sphere at t against i's plane at s (into ji). Each plane is right along
+  // its own cone's axis, and the two together hold the contact as it moves within the step (one
+  // way only let the pile sink about twice as deep). The two are one closed form, solved once
+  // in j's shape frame (both ways gave the same witness up to rounding).
+  struct WitnessContact {
+    glm::vec3 sampleLocal, anchor, normal;
+    float sampleRadius, gap, reach;
+  };
+  std::vector<WitnessContact> witnessesIJ, witnessesJI;
+  auto coneWitnesses = [&](uint32_t i, uint32_t j, float margin, uint64_t pairs) {
+    witnessesIJ.clear();
+    witnessesJI.clear();
+    const RigidBody &a = bodies_[i], &b = bodies_[j];
+    const glm::quat toB = glm::conjugate(b.orientation);
+    const glm::quat aToB = toB * a.orientation, bToA = glm::conjugate(aToB);
+    const glm::vec3 aOriginInB = toB * (a.position - b.position) + b.localCenter;
+    const std::vector<Primitive>&primsA = a.shape->primitives(), &primsB = b.shape->primitives();
+    while (pairs != 0) {
+      const uint32_t bit = uint32_t(std::countr_zero(pairs));
+      const uint32_t pa = bit / 8, row = uint32_t(pairs >> (8 * pa)) & 0xffu;
+      pairs &= ~(uint64_t(0xff) << (8 * pa));
+      const Primitive& ca = primsA[pa];
+      if (ca.kind != PrimitiveKind::RoundCone) continue;
+      const Sphere la0{ca.corners[0].center - a.localCenter, ca.corners[0].radius};
+      const Sphere la1{ca.corners[1].center - a.localCenter, ca.corners[1].radius};
+      const Sphere a0{aToB * la0.center + aOriginInB, la0.radius};
+      const Sphere a1{aToB * la1.center + aOriginInB, la1.radius};
+      for (uint32_t rest = row; rest != 0; rest &= rest - 1) {
+        const Primitive& cb = primsB[std::countr_zero(rest)];
+        if (cb.kind != PrimitiveKind::RoundCone) continue;
+        ConeWitness w;
+        if (!coneInteriorWitness(a0, a1, cb.corners[0], cb.corners[1], margin, &w) ||
+            !(w.gap < margin))
+          continue;
+        const float ra = la0.radius + w.s * (la1.radius - la0.radius);
+        const float rb = cb.corners[0].radius + w.t * (cb.corners[1].radius - cb.corners[0].radius);
+        const glm::vec3 onAxisB =
+            cb.corners[0].center + w.t * (cb.corners[1].center - cb.corners[0].center);
+        const glm::vec3 onAxisA = a0.center + w.s * (a1.center - a0.center);
+        witnessesIJ.push_back({la0.center + w.s * (la1.center - la0.center),
+                               onAxisB + rb * w.normal - b.localCenter, w.normal, ra, w.gap,
+                               glm::length(onAxisA - b.localCenter)});
+        // The same witness from j's side, in i's body frame (its origin is i's centre of mass).
+        const glm::vec3 e = bToA * w.normal;
+        const glm::vec3 centreA = la0.center + w.s * (la1.center - la0.center);
+        witnessesJI.push_back({onAxisB - b.localCenter, centreA - ra * e, -e, rb, w.gap,
+                               glm::length(onAxisB - aOriginInB)});
+      }
+    }
+  };
   auto sampleAgainst = [&](uint32_t ia, uint32_t ib, float margin, uint32_t reachableB,
-                           uint32_t reachableA, bool cornersOnly, uint64_t witnessPairs) {
+                           uint32_t reachableA, bool cornersOnly,
+                           const std::vector<WitnessContact>& witnesses) {
     const RigidBody &a = bodies_[ia], &b = bodies_[ib];
     const Shape& shape = *b.shape;
     const glm::quat toB = glm::conjugate(b.orientation);
@@ -717,41 +772,18 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       addSampleContact(s, p, cp);
     }
     // Between shapes without triangles the interior samples of a's segments are replaced by the
-    // exact interior closest approach of each pair of cones (coneInteriorWitness); the corner
+    // exact interior closest approach of each pair of cones (coneWitnesses below); the corner
     // spheres above (against each cone), both ways, hold every closest approach on an edge of
     // the pair's square.
-    // The witness becomes a sample: the interpolated sphere of a's cone at s, against b's cone.
-    // witnessPairs: bit 8 pa + pb for each pair of primitives whose bounding spheres come
-    // within the margin (from the pair cull; no witness outside them can be within it).
-    for (uint32_t pa = 0; witnessPairs != 0 && pa < RigidBody::kMaskedPrimitives; ++pa) {
-      const uint32_t row = uint32_t(witnessPairs >> (8 * pa)) & 0xffu;
-      if (row == 0u) continue;
-      const Primitive& ca = a.shape->primitives()[pa];
-      if (ca.kind != PrimitiveKind::RoundCone) continue;
-      const Sphere la0{ca.corners[0].center - a.localCenter, ca.corners[0].radius};
-      const Sphere la1{ca.corners[1].center - a.localCenter, ca.corners[1].radius};
-      const Sphere a0{aToB * la0.center + aOriginInB, la0.radius};
-      const Sphere a1{aToB * la1.center + aOriginInB, la1.radius};
-      for (uint32_t pb = 0; pb < RigidBody::kMaskedPrimitives; ++pb) {
-        if (!(row >> pb & 1u)) continue;
-        const Primitive& cb = prims[pb];
-        if (cb.kind != PrimitiveKind::RoundCone) continue;
-        ConeWitness w;
-        if (!coneInteriorWitness(a0, a1, cb.corners[0], cb.corners[1], margin, &w) ||
-            !(w.gap < margin))
-          continue;
-        const float rb = cb.corners[0].radius + w.t * (cb.corners[1].radius - cb.corners[0].radius);
-        const glm::vec3 onB = cb.corners[0].center +
-                              w.t * (cb.corners[1].center - cb.corners[0].center) + rb * w.normal;
-        c.sampleLocal = la0.center + w.s * (la1.center - la0.center);
-        c.sampleRadius = la0.radius + w.s * (la1.radius - la0.radius);
-        c.anchor = onB - b.localCenter;
-        c.normal = w.normal;
-        c.gap = w.gap;
-        c.reach = glm::length(a0.center + w.s * (a1.center - a0.center) - b.localCenter);
-        minGap = std::min(minGap, c.gap);
-        bodyContacts_.push_back(c);
-      }
+    for (const WitnessContact& w : witnesses) {
+      c.sampleLocal = w.sampleLocal;
+      c.sampleRadius = w.sampleRadius;
+      c.anchor = w.anchor;
+      c.normal = w.normal;
+      c.gap = w.gap;
+      c.reach = w.reach;
+      minGap = std::min(minGap, c.gap);
+      bodyContacts_.push_back(c);
     }
     addGroup(ia, ib, first, minGap);
   };
@@ -776,7 +808,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     // some primitive of the other side can reach (the 1e-5 m spare keeps the cull conservative
     // under rounding, so the contacts found are the same as without it).
     uint32_t reachI = ~0u, reachJ = ~0u;
-    uint64_t pairsIJ = 0, pairsJI = 0;  // bit 8 p + q: primitive p of i, q of j within reach
+    uint64_t pairsIJ = 0;  // bit 8 p + q: primitive p of i, q of j within reach
     if (primFirst[i] != UINT32_MAX && primFirst[j] != UINT32_MAX) {
       static_assert(kSmallShape <= RigidBody::kMaskedPrimitives);
       reachI = reachJ = 0u;
@@ -792,21 +824,20 @@ void PhysicsWorld::detectBodyContacts(float dt) {
             reachI |= 1u << p;
             reachJ |= 1u << q;
             pairsIJ |= uint64_t(1) << (8 * p + q);
-            pairsJI |= uint64_t(1) << (8 * q + p);
           }
         }
       }
       if (reachI == 0u) continue;
     }
     // Shapes of spheres and cones only (small ones): corner spheres both ways plus the exact
-    // interior witnesses of cone pairs, instead of every sample both ways. The witness goes in
-    // both ways too, as a's sphere against b's tangent plane and b's against a's: each plane is
-    // right along its own cone's axis, and the two together hold the contact as it moves
-    // within the step (one way only let the pile sink about twice as deep).
+    // interior witnesses of cone pairs both ways, instead of every sample both ways.
     const bool exact =
         reachI != ~0u && bi.shape->mesh().triangles.empty() && bj.shape->mesh().triangles.empty();
-    sampleAgainst(i, j, margin, reachJ, reachI, exact, exact ? pairsIJ : 0);
-    sampleAgainst(j, i, margin, reachI, reachJ, exact, exact ? pairsJI : 0);
+    witnessesIJ.clear();
+    witnessesJI.clear();
+    if (exact) coneWitnesses(i, j, margin, pairsIJ);
+    sampleAgainst(i, j, margin, reachJ, reachI, exact, witnessesIJ);
+    sampleAgainst(j, i, margin, reachI, reachJ, exact, witnessesJI);
   }
   // Bodies against deforming colliders: the samples of the body against the collider's exact
   // distance at the end of the step (its shape now), like a cloth particle; the solver moves the
