@@ -310,9 +310,10 @@ TEST(ScaleStress, ShapePairDistanceScalesAndItsPointsLieOnBothBoundaries) {
     const dvec3 pbLocal = (dvec3(toLocal(b.transform, pd.pointB)) - off) / pl.scale;
     EXPECT_NEAR(oracleDistance(unit, pa), 0.0, tol);
     EXPECT_NEAR(oracleDistance(unit, pbLocal), 0.0, tol);
-    if (pd.distance > 0.0f)
+    if (pd.distance > 0.0f) {
       EXPECT_NEAR(glm::length(dvec3(pd.pointB) - dvec3(pd.pointA)) / pl.scale,
                   double(pd.distance) / pl.scale, tol);
+    }
     // No point of A is nearer to B's solid than the reported distance (spot check on A's
     // boundary samples against the oracle of B).
     for (const SurfacePoint& sp : sampleBoundary(shape, 200, 3)) {
