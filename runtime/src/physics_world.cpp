@@ -194,16 +194,21 @@ bool coneInteriorWitness(const Sphere& a0, const Sphere& a1, const Sphere& b0, c
   const float z2 = 1.0f - glm::dot(x, x);
   if (!(z2 > 0.0f)) return false;
   const glm::vec3 m = cr / std::sqrt(det);
+  const float root = std::sqrt(z2);
   bool found = false;
-  for (float z : {std::sqrt(z2), -std::sqrt(z2)}) {
+  // Most candidates fail the range tests (the lines meet, the segments do not): s first, then t,
+  // with one reciprocal; d1 . (d2 x r0) = r0 . (d1 x d2) is `across`.
+  for (float z : {root, -root}) {
     const glm::vec3 e = x + z * m;
     const glm::vec3 d2e = glm::cross(d2, e);
     const float d = glm::dot(d1, d2e);
     if (!(std::abs(d) > 0.0f)) continue;
-    const float s = glm::dot(r0, d2e) / d;
-    const float t = -glm::dot(d1, glm::cross(r0, e)) / d;
-    const float lambda = -glm::dot(d1, glm::cross(d2, r0)) / d;
-    if (!(s > 0.0f && s < 1.0f && t > 0.0f && t < 1.0f && lambda > 0.0f)) continue;
+    const float inv = 1.0f / d;
+    const float s = glm::dot(r0, d2e) * inv;
+    if (!(s > 0.0f && s < 1.0f)) continue;
+    const float t = -glm::dot(d1, glm::cross(r0, e)) * inv;
+    const float lambda = -across * inv;
+    if (!(t > 0.0f && t < 1.0f && lambda > 0.0f)) continue;
     const float gap = lambda - (a0.radius + s * k1) - (b0.radius + t * k2);
     if (found && !(gap < out->gap)) continue;
     *out = {s, t, gap, e};
@@ -1098,8 +1103,23 @@ void PhysicsWorld::integrateBodies(float h) {
 }
 
 void PhysicsWorld::refreshInverseInertia() {
+  // R I^-1 R^T is a function of the orientation and of movable() alone: a body that no contact
+  // turned since the last refresh (most of them, for the second refresh of a substep) keeps its
+  // matrix, bit for bit the one that recomputing would give.
   inverseInertia_.resize(bodies_.size());
-  for (size_t i = 0; i < bodies_.size(); ++i) inverseInertia_[i] = bodies_[i].inverseInertiaWorld();
+  inertiaKey_.resize(bodies_.size(), {~0u, ~0u, ~0u, ~0u});
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    const RigidBody& b = bodies_[i];
+    const glm::quat q = b.orientation;
+    // Compared bit for bit (an orientation is never 0, 0, 0, 0; the first key is a NaN).
+    const glm::uvec4 key =
+        b.movable() ? glm::uvec4(std::bit_cast<uint32_t>(q.x), std::bit_cast<uint32_t>(q.y),
+                                 std::bit_cast<uint32_t>(q.z), std::bit_cast<uint32_t>(q.w))
+                    : glm::uvec4(0u);
+    if (key == inertiaKey_[i]) continue;
+    inertiaKey_[i] = key;
+    inverseInertia_[i] = b.inverseInertiaWorld();
+  }
 }
 
 void PhysicsWorld::solveBodyContacts(float h, float remaining) {

@@ -44,6 +44,7 @@
 #include <vector>
 
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "spheremesh/cloth.h"
 #include "spheremesh/deforming_shape.h"
@@ -222,6 +223,7 @@ class PhysicsWorld {
   std::vector<std::vector<ParticleHint>> particleHints_;
   std::vector<std::vector<uint32_t>> bodyCandidates_, colliderCandidates_;
   std::vector<glm::mat3> inverseInertia_;  // per body, world frame, this substep
+  std::vector<glm::uvec4> inertiaKey_;  // per body, the orientation's bits (0: immovable) it is for
   std::map<std::tuple<const Shape*, float, int>,
            std::pair<std::shared_ptr<const Shape>, MassProperties>>
       massCache_;
