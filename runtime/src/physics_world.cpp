@@ -760,6 +760,11 @@ void PhysicsWorld::detectBodyContacts(float dt) {
         // A corner sphere against each primitive of b within reach, not only the nearest: it
         // is the end of a's cones, and each pair of cones needs its own edge minimum (the
         // nearest primitive can change within the step, at a hub between two cones, say).
+        // Two cones meeting at one of b's corner spheres both give that sphere's point when the
+        // sample is nearest to it: the second would be the same constraint again (about 6% of
+        // the pile's contacts), so it is dropped.
+        const size_t firstOfSample = bodyContacts_.size();
+        const float same2 = 1e-8f * s.radius * s.radius;
         for (uint32_t k2 = 0; k2 < candidateCount; ++k2) {
           const Primitive& prim = prims[candidates[k2]];
           const Sphere& bs = prim.boundingSphere;
@@ -767,7 +772,13 @@ void PhysicsWorld::detectBodyContacts(float dt) {
           const float reachPrim = limit + bs.radius;
           if (glm::dot(q, q) >= reachPrim * reachPrim) continue;
           cp = closest(prim, p);
-          if (cp.distance < limit) addSampleContact(s, p, cp);
+          if (!(cp.distance < limit)) continue;
+          bool repeated = false;
+          for (size_t k3 = firstOfSample; k3 < bodyContacts_.size() && !repeated; ++k3) {
+            const glm::vec3 apart = bodyContacts_[k3].anchor - (cp.point - b.localCenter);
+            repeated = glm::dot(apart, apart) <= same2;
+          }
+          if (!repeated) addSampleContact(s, p, cp);
         }
         continue;
       }
@@ -1180,10 +1191,14 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       glm::vec3 rA = p1 - a.position, rB = b ? p2 - b->position : glm::vec3(0.0f);
       const glm::mat3& iA = inverseInertia_[c.a];
       const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
-      const glm::vec3 vB = b           ? pointVelocity(*b, rB)
-                           : deforming ? c.surfaceVelocity
-                                       : glm::vec3(0.0f);
-      c.vnBefore = glm::dot(n, pointVelocity(a, rA) - vB);
+      // Only restitution reads it (solveBodyVelocities: e = 0 ignores it).
+      c.vnBefore = 0.0f;
+      if (c.restitution > 0.0f) {
+        const glm::vec3 vB = b           ? pointVelocity(*b, rB)
+                             : deforming ? c.surfaceVelocity
+                                         : glm::vec3(0.0f);
+        c.vnBefore = glm::dot(n, pointVelocity(a, rA) - vB);
+      }
       float wA = generalizedInverseMass(a, iA, rA, n);
       float wB = b ? generalizedInverseMass(*b, iB, rB, n) : 0.0f;
       if (!(wA + wB > 0.0f)) continue;
