@@ -15,6 +15,7 @@
 
 #include "spheremesh/deforming_shape.h"
 #include "spheremesh/error.h"
+#include "spheremesh/pair_query.h"
 #include "spheremesh/physics_world.h"
 
 namespace sm = spheremesh;
@@ -243,6 +244,38 @@ TEST(RigidBody, DeformingColliderPushesABodyAlongItsMotion) {
   EXPECT_LT(std::abs(body.linearVelocity.z), 0.1f * body.linearVelocity.x);
   EXPECT_GT(body.linearVelocity.z, 0.0f);
   EXPECT_GT(body.position.x, w.collider(cid).spheres[0].center.x + 0.45f);
+}
+
+// Five thin vertical rods (1 cm radius, at irregular z) in one deforming collider sweep along
+// +x at 1 m/s into the side of a 1 m slab (5 cm radius) lying on the ground. The body's own
+// collision spheres alone leave dips between them along the slab's rounded edge that a rod
+// thinner than their spacing slides into; the collider's shape is also tested against the
+// body's exact solid. Oracle: the exact distance between the two shapes (pair_query.h) after
+// every step; the rods never sink more than 5 mm into the slab, which is pushed along +x.
+TEST(RigidBody, ThinDeformingColliderDoesNotSinkIntoABody) {
+  sm::PhysicsWorld w;
+  sm::SphereMesh rods;
+  for (float z : {-0.31f, -0.17f, -0.04f, 0.09f, 0.23f}) {
+    const uint32_t first = uint32_t(rods.spheres.size());
+    rods.spheres.push_back({{-0.7f, 0.0f, z}, 0.01f});
+    rods.spheres.push_back({{-0.7f, 0.4f, z}, 0.01f});
+    rods.segments.push_back({first, first + 1});
+  }
+  sm::ColliderId cid = deformingCollider(w, rods, {{0.0f, {0, 0, 0}}, {2.0f, {2, 0, 0}}});
+  sm::RigidBodyId b = drop(w, slab(1.0f, 1.0f, 0.05f), {0.0f, 0.05f, 0.0f});
+  float deepest = 0.0f;
+  for (int i = 0; i < 60; ++i) {  // 1 s: contact from about 0.15 s on
+    w.step();
+    const sm::RigidBody& body = w.body(b);
+    const sm::ShapeInstance placed{body.shape.get(),
+                                   {body.orientation, body.shapeToWorld(glm::vec3(0.0f)), 1.0f}};
+    const sm::ShapeInstance collider{w.collider(cid).shape.get(), {}};
+    if (auto d = sm::distance(placed, collider, 0.0f))
+      deepest = std::max(deepest, -d->pair.distance);
+  }
+  EXPECT_LT(deepest, 0.005f);
+  EXPECT_GT(w.body(b).position.x, 0.2f);
+  EXPECT_TRUE(finite(w.body(b).position));
 }
 
 TEST(RigidBody, FastBodyDoesNotTunnelThroughAThinSlabAtTheSpeedCap) {

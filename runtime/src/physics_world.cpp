@@ -19,6 +19,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "spheremesh/error.h"
+#include "spheremesh/pair_query.h"
 #include "spheremesh/primitive.h"
 
 namespace spheremesh {
@@ -947,6 +948,26 @@ void PhysicsWorld::detectBodyContacts(float dt) {
         c.normal = cp.normal;
         c.surfaceVelocity = dc.surfaceVelocity(prim, cp.point, cp.normal);
         c.gap = cp.distance - s.radius;
+        bodyContacts_.push_back(c);
+      }
+      // The collider's own shape against the body's exact solid: the body's collision spheres
+      // leave dips between them at its surface that a collider part thinner than their spacing
+      // slides into (a rod crossed a 10 cm slab). Each primitive pair within the margin gives
+      // its contacts (pair_query.h), as a body surface point (a sample of radius 0) against
+      // the collider's surface plane there; where they repeat a sample's contact, the second
+      // finds it already resolved.
+      colliderContacts_.clear();
+      const ShapeInstance placed{b.shape.get(),
+                                 {b.orientation, b.shapeToWorld(glm::vec3(0.0f)), 1.0f}};
+      contacts(placed, ShapeInstance{dc.shape.get(), {}}, margin, colliderContacts_);
+      const glm::quat toBody = glm::conjugate(b.orientation);
+      for (const Contact& k2 : colliderContacts_) {
+        c.sampleLocal = toBody * (k2.pointA - b.position);
+        c.sampleRadius = 0.0f;
+        c.anchor = k2.pointB;
+        c.normal = -k2.normal;
+        c.surfaceVelocity = dc.surfaceVelocity(k2.primitiveB, k2.pointB, c.normal);
+        c.gap = -k2.depth;
         bodyContacts_.push_back(c);
       }
       // The surface moves within the step: these are evaluated in every substep (minGap 0).

@@ -49,6 +49,7 @@
 #include "spheremesh/cloth.h"
 #include "spheremesh/deforming_shape.h"
 #include "spheremesh/fixed_step.h"
+#include "spheremesh/pair_query.h"
 #include "spheremesh/rigid_body.h"
 #include "spheremesh/shape.h"
 
@@ -223,6 +224,7 @@ class PhysicsWorld {
   std::vector<std::vector<ParticleHint>> particleHints_;
   std::vector<std::vector<uint32_t>> bodyCandidates_, colliderCandidates_;
   std::vector<glm::mat3> inverseInertia_;  // per body, world frame, this substep
+  std::vector<Contact> colliderContacts_;  // scratch: a body against a deforming collider's shape
   std::vector<glm::uvec4> inertiaKey_;  // per body, the orientation's bits (0: immovable) it is for
   std::map<std::tuple<const Shape*, float, int>,
            std::pair<std::shared_ptr<const Shape>, MassProperties>>
