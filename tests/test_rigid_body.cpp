@@ -1,7 +1,7 @@
 // Rigid bodies with sphere-mesh shapes in a PhysicsWorld: resting on the ground and on static
 // sphere-mesh scenery, bounce, friction, stacking that settles and sleeps, kinematic pushing,
-// deforming (animated) colliders that lift and push bodies, tunnelling at speed, bad input, and
-// a soak with bounded energy.
+// deforming (animated) colliders that lift and push bodies (thin ones too, which must not sink
+// into them), tunnelling at speed, bad input, and a soak with bounded energy.
 
 #include <algorithm>
 #include <cmath>
