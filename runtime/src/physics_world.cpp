@@ -65,10 +65,42 @@ void applyPositionImpulse(RigidBody& b, const glm::mat3& invInertia, glm::vec3 r
   b.orientation = glm::normalize(b.orientation + 0.5f * (dq * b.orientation));
 }
 
-void applyVelocityImpulse(RigidBody& b, const glm::mat3& invInertia, glm::vec3 r, glm::vec3 p) {
+// An impulse direction n at offset r of a body, with what the impulse then reuses: w of eq. 2-3
+// and the turn per unit impulse I^-1 (r x n) (eq. 8), so that an impulse lambda n costs no
+// second cross product and matrix product (w = 0 and no turn for a body that cannot move).
+struct Lever {
+  glm::vec3 n{0.0f};     // unit direction
+  glm::vec3 turn{0.0f};  // I^-1 (r x n)
+  float w = 0.0f;        // 1/m + (r x n)^T I^-1 (r x n)
+};
+
+Lever lever(const RigidBody& b, const glm::mat3& invInertia, glm::vec3 r, glm::vec3 n) {
+  Lever l;
+  l.n = n;
+  if (!b.movable()) return l;
+  const glm::vec3 rn = glm::cross(r, n);
+  l.turn = invInertia * rn;
+  l.w = b.inverseMass + glm::dot(rn, l.turn);
+  return l;
+}
+
+// applyPositionImpulse() of lambda n, n and its turn taken from @p l.
+void applyPositionImpulse(RigidBody& b, const Lever& l, float lambda) {
   if (!b.movable()) return;
-  b.linearVelocity += p * b.inverseMass;
-  b.angularVelocity += invInertia * glm::cross(r, p);
+  const glm::vec3 dx = (lambda * b.inverseMass) * l.n;
+  b.position += dx;
+  const glm::vec3 w = lambda * l.turn;
+  b.sweptDistance += norm1(dx) + norm1(w) * b.boundingRadius;
+  b.sweptAngle += norm1(w);
+  glm::quat dq(0.0f, w.x, w.y, w.z);
+  b.orientation = glm::normalize(b.orientation + 0.5f * (dq * b.orientation));
+}
+
+// applyVelocityImpulse() of j n, n and its turn taken from @p l.
+void applyVelocityImpulse(RigidBody& b, const Lever& l, float j) {
+  if (!b.movable()) return;
+  b.linearVelocity += (j * b.inverseMass) * l.n;
+  b.angularVelocity += j * l.turn;
 }
 
 glm::vec3 pointVelocity(const RigidBody& b, glm::vec3 r) {
@@ -1280,12 +1312,11 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
                                          : glm::vec3(0.0f);
         c.vnBefore = glm::dot(n, pointVelocity(a, rA) - vB);
       }
-      float wA = generalizedInverseMass(a, iA, rA, n);
-      float wB = b ? generalizedInverseMass(*b, iB, rB, n) : 0.0f;
-      if (!(wA + wB > 0.0f)) continue;
-      float lambda = d / (wA + wB);
-      applyPositionImpulse(a, iA, rA, lambda * n);
-      if (b) applyPositionImpulse(*b, iB, rB, -lambda * n);
+      const Lever nA = lever(a, iA, rA, n), nB = b ? lever(*b, iB, rB, n) : Lever{};
+      if (!(nA.w + nB.w > 0.0f)) continue;
+      float lambda = d / (nA.w + nB.w);
+      applyPositionImpulse(a, nA, lambda);
+      if (b) applyPositionImpulse(*b, nB, -lambda);
       c.lambda = lambda;
       c.touched = true;
       c.n = n;
@@ -1310,12 +1341,11 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       float len = glm::length(dpt);
       if (len <= 1e-9f) continue;
       glm::vec3 t = dpt / len;
-      float wtA = generalizedInverseMass(a, iA, rA, t);
-      float wtB = b ? generalizedInverseMass(*b, iB, rB, t) : 0.0f;
-      float lambdaT = len / (wtA + wtB);
+      const Lever tA = lever(a, iA, rA, t), tB = b ? lever(*b, iB, rB, t) : Lever{};
+      float lambdaT = len / (tA.w + tB.w);
       if (lambdaT < c.staticFriction * lambda) {
-        applyPositionImpulse(a, iA, rA, -lambdaT * t);
-        if (b) applyPositionImpulse(*b, iB, rB, lambdaT * t);
+        applyPositionImpulse(a, tA, -lambdaT);
+        if (b) applyPositionImpulse(*b, tB, lambdaT);
       }
     }
     g.xA = a.position;
@@ -1435,13 +1465,10 @@ void PhysicsWorld::solveBodyVelocities(float h) {
       RigidBody* b = c.b == kGround ? nullptr : &bodies_[c.b];
       const glm::mat3& iA = inverseInertia_[c.a];
       const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
-      auto effective = [&](glm::vec3 dir) {
-        return generalizedInverseMass(a, iA, c.rA, dir) +
-               (b ? generalizedInverseMass(*b, iB, c.rB, dir) : 0.0f);
-      };
-      auto apply = [&](glm::vec3 p) {
-        applyVelocityImpulse(a, iA, c.rA, p);
-        if (b) applyVelocityImpulse(*b, iB, c.rB, -p);
+      // An impulse j dir on a (and -j dir on b), with their levers for dir.
+      auto apply = [&](const Lever& onA, const Lever& onB, float j) {
+        applyVelocityImpulse(a, onA, j);
+        if (b) applyVelocityImpulse(*b, onB, -j);
       };
       auto relative = [&] {
         glm::vec3 vB = b                       ? pointVelocity(*b, c.rB)
@@ -1455,14 +1482,16 @@ void PhysicsWorld::solveBodyVelocities(float h) {
       float vtl = glm::length(vt);
       if (vtl > 1e-9f) {
         glm::vec3 t = vt / vtl;
-        float w = effective(t);
-        if (w > 0.0f) apply(-t * std::min(c.dynamicFriction * c.lambda / h, vtl / w));
+        const Lever tA = lever(a, iA, c.rA, t), tB = b ? lever(*b, iB, c.rB, t) : Lever{};
+        float w = tA.w + tB.w;
+        if (w > 0.0f) apply(tA, tB, -std::min(c.dynamicFriction * c.lambda / h, vtl / w));
       }
       float e = std::abs(c.vnBefore) <= restThreshold ? 0.0f : c.restitution;
       float vn = glm::dot(n, relative());
       float dvn = -vn + std::max(-e * c.vnBefore, 0.0f);
-      float w = effective(n);
-      if (w > 0.0f && dvn != 0.0f) apply(n * (dvn / w));
+      const Lever nA = lever(a, iA, c.rA, n), nB = b ? lever(*b, iB, c.rB, n) : Lever{};
+      float w = nA.w + nB.w;
+      if (w > 0.0f && dvn != 0.0f) apply(nA, nB, dvn / w);
     }
   }
 }
