@@ -1,7 +1,8 @@
 // Rigid bodies with sphere-mesh shapes in a PhysicsWorld: resting on the ground and on static
 // sphere-mesh scenery, bounce, friction, stacking that settles and sleeps, kinematic pushing,
 // deforming (animated) colliders that lift and push bodies (thin ones too, which must not sink
-// into them), tunnelling at speed, bad input, and a soak with bounded energy.
+// into them), nearly parallel capsules at the edge of the contact margin, tunnelling at speed,
+// bad input, and a soak with bounded energy.
 
 #include <algorithm>
 #include <cmath>
@@ -276,6 +277,73 @@ TEST(RigidBody, ThinDeformingColliderDoesNotSinkIntoABody) {
   EXPECT_LT(deepest, 0.005f);
   EXPECT_GT(w.body(b).position.x, 0.2f);
   EXPECT_TRUE(finite(w.body(b).position));
+}
+
+// Nearly parallel capsules (0.5-1 m axes 1e-4 to 1e-3 rad apart, overlapping along their
+// length) whose true gap is 0.2 mm inside the 10 mm contact margin must get contacts: the
+// primitive-pair cull may not drop them. The cases are those where Ericson's segment distance
+// in float (a e - b^2 loses its digits) overestimates the double one by over 0.2 mm: the ones
+// a float cull dropped. Oracle: pair_query's exact capsule distance sets the radii. Seeded.
+TEST(RigidBody, NearlyParallelCapsulesWithinTheMarginGetContacts) {
+  // Ericson 5.1.9 in T (float: the adversary that picks the cases; double: their reference).
+  auto segment2 = []<typename T>(T, glm::vec3 p1f, glm::vec3 q1f, glm::vec3 p2f, glm::vec3 q2f) {
+    using V = glm::vec<3, T>;
+    const V p1(p1f), q1(q1f), p2(p2f), q2(q2f);
+    const V d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+    const T a = glm::dot(d1, d1), e = glm::dot(d2, d2), f = glm::dot(d2, r), c = glm::dot(d1, r);
+    const T b = glm::dot(d1, d2), den = a * e - b * b;
+    T s = den > T(0) ? std::clamp((b * f - c * e) / den, T(0), T(1)) : T(0);
+    T t = (b * s + f) / e;
+    if (t < T(0)) t = T(0), s = std::clamp(-c / a, T(0), T(1));
+    if (t > T(1)) t = T(1), s = std::clamp((b - c) / a, T(0), T(1));
+    const V w = (p1 + s * d1) - (p2 + t * d2);
+    return std::sqrt(glm::dot(w, w));
+  };
+  auto capsuleAt = [](glm::vec3 p, glm::vec3 q, float r) {
+    sm::SphereMesh m;
+    m.spheres = {{p, r}, {q, r}};
+    m.segments = {{0, 1}};
+    return std::make_shared<const sm::Shape>(m);
+  };
+  uint32_t state = 3u;
+  auto u = [&] {  // in [-1, 1)
+    state = state * 1664525u + 1013904223u;
+    return float(state >> 8) / float(1u << 23) - 1.0f;
+  };
+  const float margin = 0.01f;
+  int tried = 0, missed = 0;
+  for (int it = 0; it < 4000000 && tried < 20; ++it) {
+    const float length = 0.75f + 0.25f * u();
+    const glm::vec3 dir = glm::normalize(glm::vec3(u(), u(), u()));
+    const glm::vec3 perp = glm::normalize(glm::cross(dir, glm::vec3(u(), u(), u())));
+    const float angle = 1e-4f + 4.5e-4f * (u() + 1.0f);
+    const glm::vec3 p1(0.2f * u(), 0.2f * u(), 0.2f * u()), q1 = p1 + length * dir;
+    const glm::vec3 p2 = p1 + 0.02f * glm::vec3(u(), u(), u()) + dir * (length * u());
+    const glm::vec3 q2 = p2 + length * (0.75f + 0.25f * u()) * glm::normalize(dir + angle * perp);
+    if (segment2(0.0f, p1, q1, p2, q2) - segment2(0.0, p1, q1, p2, q2) < 2e-4) continue;
+    const auto thin0 = capsuleAt(p1, q1, 0.001f), thin1 = capsuleAt(p2, q2, 0.001f);
+    const float axes =
+        sm::distance(sm::ShapeInstance{thin0.get(), {}}, sm::ShapeInstance{thin1.get(), {}})
+            ->pair.distance +
+        0.002f;
+    const float r = 0.5f * (axes - (margin - 2e-4f));
+    if (r < 0.002f) continue;
+    ++tried;
+    sm::PhysicsSettings s;
+    s.groundPlane = false;
+    s.gravity = {0, 0, 0};
+    s.contactMargin = margin;
+    sm::PhysicsWorld w(s);
+    sm::RigidBodyDef d;
+    d.shape = capsuleAt(p1, q1, r);
+    w.createBody(d);
+    d.shape = capsuleAt(p2, q2, r);
+    w.createBody(d);
+    w.step();
+    if (w.stats().rigidContacts == 0) ++missed;
+  }
+  EXPECT_EQ(tried, 20);
+  EXPECT_EQ(missed, 0);
 }
 
 TEST(RigidBody, FastBodyDoesNotTunnelThroughAThinSlabAtTheSpeedCap) {

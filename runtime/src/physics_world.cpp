@@ -251,32 +251,35 @@ bool coneInteriorWitness(const Sphere& a0, const Sphere& a1, const Sphere& b0, c
 }
 
 // Squared distance between segments [p1, q1] and [p2, q2] (Ericson, "Real-Time Collision
-// Detection", 5.1.9; a segment may be a point). Its (s, t) are clamped to the segments, so the
-// value is the distance of a pair of their points: within rounding of the minimum.
-float segmentDistance2(glm::vec3 p1, glm::vec3 q1, glm::vec3 p2, glm::vec3 q2) {
-  const glm::vec3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
-  const float a = glm::dot(d1, d1), e = glm::dot(d2, d2), f = glm::dot(d2, r);
-  float s = 0.0f, t = 0.0f;
-  if (!(a > 0.0f)) {
-    if (e > 0.0f) t = std::clamp(f / e, 0.0f, 1.0f);
+// Detection", 5.1.9; a segment may be a point), in double: in float, a e - b^2 loses nearly all
+// its digits for nearly parallel segments, s comes out nearly arbitrary, and one clamping pass
+// overestimated the minimum by up to 5e-4 of the length (found in review: 0.6 mm on 1 m
+// segments, so the cull dropped contacts near the margin). In double the excess over the
+// minimum stays below 1e-8 of the length on the same 20 million near-parallel pairs.
+double segmentDistance2(glm::dvec3 p1, glm::dvec3 q1, glm::dvec3 p2, glm::dvec3 q2) {
+  const glm::dvec3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = glm::dot(d1, d1), e = glm::dot(d2, d2), f = glm::dot(d2, r);
+  double s = 0.0, t = 0.0;
+  if (!(a > 0.0)) {
+    if (e > 0.0) t = std::clamp(f / e, 0.0, 1.0);
   } else {
-    const float c = glm::dot(d1, r);
-    if (!(e > 0.0f)) {
-      s = std::clamp(-c / a, 0.0f, 1.0f);
+    const double c = glm::dot(d1, r);
+    if (!(e > 0.0)) {
+      s = std::clamp(-c / a, 0.0, 1.0);
     } else {
-      const float b = glm::dot(d1, d2), den = a * e - b * b;
-      s = den > 0.0f ? std::clamp((b * f - c * e) / den, 0.0f, 1.0f) : 0.0f;
+      const double b = glm::dot(d1, d2), den = a * e - b * b;
+      s = den > 0.0 ? std::clamp((b * f - c * e) / den, 0.0, 1.0) : 0.0;
       t = (b * s + f) / e;
-      if (t < 0.0f) {
-        t = 0.0f;
-        s = std::clamp(-c / a, 0.0f, 1.0f);
-      } else if (t > 1.0f) {
-        t = 1.0f;
-        s = std::clamp((b - c) / a, 0.0f, 1.0f);
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
       }
     }
   }
-  const glm::vec3 w = (p1 + s * d1) - (p2 + t * d2);
+  const glm::dvec3 w = (p1 + s * d1) - (p2 + t * d2);
   return glm::dot(w, w);
 }
 
@@ -711,12 +714,12 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     if (ib != kGround) g.xB = bodies_[ib].position;
     contactGroups_.push_back(g);
   };
-  // The interior closest approach of each pair of cones of bodies i and j whose bounding spheres
-  // come within the margin (pairs: bit 8 p + q for primitive p of i, q of j), as a contact each
-  // way: the interpolated sphere of i's cone at s against the tangent plane of j's cone at t
-  // (into ij), and j's sphere at t against i's plane at s (into ji). Each plane is right along
-  // its own cone's axis, and the two together hold the contact as it moves within the step (one
-  // way only let the pile sink about twice as deep). The two are one closed form, solved once
+  // The interior closest approach of each pair of cones of bodies i and j whose bounds (spheres,
+  // then capsules) come within the margin (pairs: bit 8 p + q for primitive p of i, q of j), as a
+  // contact each way: the interpolated sphere of i's cone at s against the tangent plane of j's
+  // cone at t (into ij), and j's sphere at t against i's plane at s (into ji). Each plane is right
+  // along its own cone's axis, and the two together hold the contact as it moves within the step
+  // (one way only let the pile sink about twice as deep). The two are one closed form, solved once
   // in j's shape frame (both ways gave the same witness up to rounding).
   struct WitnessContact {
     glm::vec3 sampleLocal, anchor, normal;
@@ -858,8 +861,12 @@ void PhysicsWorld::detectBodyContacts(float dt) {
           if (!(cp.distance < limit)) continue;
           bool repeated = false;
           for (size_t k3 = firstOfSample; k3 < bodyContacts_.size() && !repeated; ++k3) {
-            const glm::vec3 apart = bodyContacts_[k3].anchor - (cp.point - b.localCenter);
-            repeated = glm::dot(apart, apart) <= same2;
+            // The same point with the same normal (at a crease, a deep sample can meet two
+            // cones at one point with different normals: two constraints, both kept).
+            const RigidContact& earlier = bodyContacts_[k3];
+            const glm::vec3 apart = earlier.anchor - (cp.point - b.localCenter);
+            repeated = glm::dot(apart, apart) <= same2 &&
+                       glm::dot(earlier.normal, cp.normal) > 1.0f - 1e-6f;
           }
           if (!repeated) addSampleContact(s, p, cp);
         }
@@ -926,7 +933,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
           float r = sp.radius + sq.radius + margin + 1e-5f;
           if (!(glm::dot(d, d) < r * r)) continue;
           if (bp.capsule && bq.capsule) {
-            const float rc = bp.radius + bq.radius + margin + spare;
+            const double rc = double(bp.radius + bq.radius + margin + spare);
             if (!(segmentDistance2(bp.axis0, bp.axis1, bq.axis0, bq.axis1) < rc * rc)) continue;
           }
           {

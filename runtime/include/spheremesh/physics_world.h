@@ -49,11 +49,13 @@
 #include "spheremesh/cloth.h"
 #include "spheremesh/deforming_shape.h"
 #include "spheremesh/fixed_step.h"
-#include "spheremesh/pair_query.h"
 #include "spheremesh/rigid_body.h"
 #include "spheremesh/shape.h"
 
 namespace spheremesh {
+
+/// One contact point between two bodies (pair_query.h).
+struct Contact;
 
 /// World-wide settings; the defaults simulate metres, kilograms and seconds under Earth gravity.
 struct PhysicsSettings {
