@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <iterator>
 
 #include "optimize_internal.h"
 
@@ -43,14 +44,21 @@ double worst(const AssessmentResult& r) {
   return std::max(r.meshToSphereMesh.maxPercent, r.sphereMeshToMesh.maxPercent);
 }
 
-detail::FitOptions finalFit() {
+// The final fit, starting at p-mean power @p power (sharpened up to 8x).
+detail::FitOptions finalFit(double power) {
   detail::FitOptions f;
   f.outerIterations = 5;
   f.innerIterations = 30;
-  f.power = 8.0;
+  f.power = power;
   f.sharpen = true;
   return f;
 }
+
+// Starting powers of the final fits, each run from the search's result: the p-mean is not
+// convex and a sharper start lands in another local minimum, better on some meshes (Foot
+// 1.23% -> 1.02%) and worse on others (Bunny 2.76% -> 3.07%, its inner samples overfitted),
+// so both run and the check measure picks.
+constexpr double kFinalPowers[] = {8.0, 16.0};
 
 }  // namespace
 
@@ -83,7 +91,7 @@ SphereMesh optimizeSphereMesh(const TriangleMesh& mesh, const SphereMesh& model,
   // As in buildOptimized: the check measure picks the topology search's result, the final fit's,
   // or the input.
   for (int stage = 0; stage < 2; ++stage) {
-    if (stage == 1) detail::fitModel(target, m, finalFit());
+    if (stage == 1) detail::fitModel(target, m, finalFit(kFinalPowers[0]));
     const SphereMesh candidate = detail::toSphereMesh(m);
     const AssessmentResult q = measure(mesh, candidate, settings.checkSamples, settings.seed);
     if (worst(q) < worst(outQ)) out = candidate, outQ = q, rep.keptSqem = false;
@@ -201,10 +209,14 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
     rep.connectivityMoves = size_t(detail::refineTopology(coarse, m, to));
     trace("topology search", t0, &target, &m, &mesh);
     consider(m);
-    detail::addWorstPoints(target, m, dense, keep, settings.seed + 7778);
-    detail::fitModel(target, m, finalFit());
-    trace("final fit", t0, &target, &m, &mesh);
-    consider(m);
+    const detail::Model searched = m;
+    for (size_t k = 0; k < std::size(kFinalPowers); ++k) {
+      m = searched;
+      detail::addWorstPoints(target, m, dense, keep, settings.seed + 7778 + k);
+      detail::fitModel(target, m, finalFit(kFinalPowers[k]));
+      trace("final fit", t0, &target, &m, &mesh);
+      consider(m);
+    }
     result.build.mesh = best;
     rep.abPercent = bestQ.meshToSphereMesh.maxPercent;
     rep.baPercent = bestQ.sphereMeshToMesh.maxPercent;
