@@ -253,10 +253,17 @@ struct TopologyOptions {
   double timeBudgetMs = 0.0;   // > 0: no further split-merge once spent (load-dependent result)
 };
 
+// Sphere @p v of @p s replaced by a plate: a triangle of three smaller spheres in the plane of the
+// two largest principal axes of the mesh points v serves (those whose nearest interpolated sphere
+// weighs v most), each taking over v's elements (a segment (v, a) becomes the triangles
+// (vi, vj, a), a triangle (v, a, b) the triangles (vi, a, b)). One sphere more than a split in
+// two; an empty model when v serves too few points for the axes.
+Model plateSphere(const Target& target, const Measured& s, uint32_t v);
+
 // At the model's sphere count: element moves (add a segment or a triangle between nearby
 // spheres, drop an element, a triangle to its sides) and split-merge moves (split the sphere
-// with the worst error, collapse the cheapest pair elsewhere), each kept only when the sampled
-// error drops. Returns the number of accepted moves.
+// with the worst error in two or into a plate of three, collapse the cheapest pairs elsewhere),
+// each kept only when the sampled error drops. Returns the number of accepted moves.
 int refineTopology(const Target& target, Model& model, const TopologyOptions& options);
 
 }  // namespace spheremesh::detail

@@ -11,9 +11,10 @@
 //   between nearby spheres (it fills the gaps that mesh -> sphere-mesh sees), drop an element or
 //   turn a triangle into its sides (it removes bulges that sphere-mesh -> mesh sees);
 // - split-merge moves: the sphere carrying the worst error is split in two along the principal
-//   axis of the mesh points it serves, joined to both halves' former neighbours, and the sphere
-//   count is restored by the cheapest measured collapse elsewhere (collapseMeasured); the result
-//   is refitted and kept only if its sampled maximum is lower.
+//   axis of the mesh points it serves (or toward its worst point), or into a plate of three
+//   spheres in the plane of the two largest axes, the parts joined to its former neighbours, and
+//   the sphere count is restored by the cheapest measured collapses elsewhere
+//   (collapseMeasured); the result is refitted and kept only if its sampled maximum is lower.
 //
 // Every accepted move is followed by a short continuous fit. Work is bounded by counts, not by
 // the clock, so the result is the same on every machine.
@@ -255,6 +256,102 @@ std::vector<Blame> worstSpheres(const Measured& s, const std::vector<dvec3>& poi
   return worst;
 }
 
+// The mesh points that sphere @p v serves: those whose nearest interpolated sphere weighs v most.
+std::vector<dvec3> ownedPoints(const Target& target, const Measured& s, uint32_t v) {
+  std::vector<dvec3> owned;
+  for (size_t i = 0; i < target.points.size(); ++i) {
+    const ElemGeom& g = s.geoms[s.pointElem[i]];
+    const ElemHit h = closestOnElem(g, target.points[i]);
+    int k = 0;
+    for (int a = 1; a < g.n; ++a)
+      if (h.w[a] > h.w[k]) k = a;
+    if (g.v[k] == v) owned.push_back(target.points[i]);
+  }
+  return owned;
+}
+
+}  // namespace
+
+// A flat part (the foot's toes) is a thin slab that one round sphere bulges out of or leaves
+// gaps in; the seed paper's hand-made results (Thiery, Guy, Boubekeur 2013, Table 1) model it
+// with triangles of small spheres.
+Model plateSphere(const Target& target, const Measured& s, uint32_t v) {
+  const std::vector<dvec3> owned = ownedPoints(target, s, v);
+  if (owned.size() < 6) return {};
+  dvec3 mean(0.0);
+  for (const dvec3& p : owned) mean += p;
+  mean /= double(owned.size());
+  double c[3][3] = {};
+  for (const dvec3& p : owned) {
+    const dvec3 d = p - mean;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) c[a][b] += d[a] * d[b] / double(owned.size());
+  }
+  // The two largest eigenpairs by power iteration, the second after deflating the first.
+  auto power = [&](double* lambda) {
+    int big = 0;
+    for (int a = 1; a < 3; ++a)
+      if (c[a][a] > c[big][big]) big = a;
+    dvec3 x(0.3, 0.2, 0.1);
+    x[big] = 1.0;
+    *lambda = 0.0;
+    for (int it = 0; it < 60; ++it) {
+      dvec3 y(0.0);
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) y[a] += c[a][b] * x[b];
+      *lambda = glm::length(y);
+      if (!(*lambda > 0.0)) break;
+      x = y / *lambda;
+    }
+    return x;
+  };
+  double l1 = 0.0, l2 = 0.0;
+  const dvec3 a1 = power(&l1);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) c[a][b] -= l1 * a1[a] * a1[b];
+  dvec3 a2 = power(&l2);
+  a2 = a2 - glm::dot(a2, a1) * a1;
+  if (!(glm::length(a2) > 1e-9)) return {};
+  a2 = glm::normalize(a2);
+  const glm::dvec4 sphere = s.model.spheres[v];
+  const double s1 = std::clamp(std::sqrt(l1), 0.1 * sphere.w, 1.0 * sphere.w);
+  const double s2 = std::clamp(std::sqrt(l2), 0.1 * sphere.w, 1.0 * sphere.w);
+  const double r = std::max(0.25 * sphere.w, sphere.w - 0.5 * std::max(s1, s2));
+  Model m = s.model;
+  const std::array<uint32_t, 3> p{v, uint32_t(m.spheres.size()), uint32_t(m.spheres.size() + 1)};
+  for (int k = 0; k < 3; ++k) {
+    const double t = 2.0 * M_PI * k / 3.0;
+    const glm::dvec4 at(dvec3(sphere) + s1 * std::cos(t) * a1 + s2 * std::sin(t) * a2, r);
+    if (k == 0)
+      m.spheres[v] = at;
+    else
+      m.spheres.push_back(at);
+  }
+  const size_t ne = m.elems.size();
+  for (size_t e = 0; e < ne; ++e) {
+    const Elem el = m.elems[e];
+    int at = -1;
+    for (int k = 0; k < el.n; ++k)
+      if (el.v[k] == v) at = k;
+    if (at < 0 || el.n == 1) continue;
+    for (int k = 1; k < 3; ++k) {
+      Elem copy = el;
+      if (el.n == 2) {
+        copy = {3, {p[k], p[(k + 1) % 3], el.v[1 - at]}};
+      } else {
+        copy.v[at] = p[k];
+      }
+      m.elems.push_back(copy);
+    }
+    if (el.n == 2) m.elems[e] = {3, {p[0], p[1], el.v[1 - at]}};
+  }
+  m.elems.push_back({3, {p[0], p[1], p[2]}});
+  cleanElems(m.elems);
+  return m;
+}
+
+namespace {
+
 // Sphere @p v split into two, each taking over every element of v (a segment (v, a) becomes the
 // triangle (v1, v2, a), a triangle (v, a, b) the two triangles (v1, a, b) and (v2, a, b)), the
 // halves joined by a segment. Variant 0 splits along the principal axis of the mesh points v
@@ -272,15 +369,7 @@ Model splitSphere(const Target& target, const Measured& s, const Blame& blame, i
     const double r = 0.5 * sphere.w;
     m.spheres.push_back(glm::dvec4(len > r ? c + toward * ((len - r) / len) : c, r));
   } else {
-    std::vector<dvec3> owned;
-    for (size_t i = 0; i < target.points.size(); ++i) {
-      const ElemGeom& g = s.geoms[s.pointElem[i]];
-      const ElemHit h = closestOnElem(g, target.points[i]);
-      int k = 0;
-      for (int a = 1; a < g.n; ++a)
-        if (h.w[a] > h.w[k]) k = a;
-      if (g.v[k] == v) owned.push_back(target.points[i]);
-    }
+    const std::vector<dvec3> owned = ownedPoints(target, s, v);
     dvec3 axis(1.0, 0.0, 0.0), mean(sphere);
     double spread = 0.5 * sphere.w;
     if (owned.size() >= 4) axis = principalAxis(owned, &mean, &spread);
@@ -329,12 +418,15 @@ int refineTopology(const Target& target, Model& model, const TopologyOptions& op
     const double current = scoreOf(s).value();
     const auto ranked = worstSpheres(s, target.points);
     bool improved = false;
-    for (size_t t = 0; t < 2 * ranked.size() && t < 2 * size_t(options.splitCandidates); ++t) {
-      const size_t r = t / 2;
-      const int variant = int(t % 2);
+    const size_t nv = 3;  // variants: two-way split along the axis, toward the gap, plate
+    for (size_t t = 0; t < nv * ranked.size() && t < nv * size_t(options.splitCandidates); ++t) {
+      const size_t r = t / nv;
+      const int variant = int(t % nv);
       if (variant == 1 && !ranked[r].meshSide) continue;
+      Model m = variant == 2 ? plateSphere(target, s, ranked[r].sphere)
+                             : splitSphere(target, s, ranked[r], variant);
+      if (m.spheres.empty()) continue;
       if (trials++ >= options.splitTrials || spent()) break;
-      Model m = splitSphere(target, s, ranked[r], variant);
       // The sphere count is restored by the measured collapse (ranked after a fit of the split
       // model), which picks the pair whose merge does the least damage where it acts.
       SearchOptions so;
