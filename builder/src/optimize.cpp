@@ -47,8 +47,8 @@ double worst(const AssessmentResult& r) {
 // The final fit, starting at p-mean power @p power (sharpened up to 8x).
 detail::FitOptions finalFit(double power) {
   detail::FitOptions f;
-  f.outerIterations = 5;
-  f.innerIterations = 30;
+  f.outerIterations = 4;
+  f.innerIterations = 25;
   f.power = power;
   f.sharpen = true;
   return f;
@@ -210,6 +210,10 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
     trace("topology search", t0, &target, &m, &mesh);
     consider(m);
     const detail::Model searched = m;
+    // The final fits see more of the boundary than the search's steps (1.6x): their sampled
+    // max is what they minimise, and a bulge between samples is what the check then finds (Foot
+    // B->A 1.11% -> 1.04%); one outer iteration fewer pays for it.
+    target.boundarySamples = settings.boundarySamples * 8 / 5;
     for (size_t k = 0; k < std::size(kFinalPowers); ++k) {
       m = searched;
       detail::addWorstPoints(target, m, dense, keep, settings.seed + 7778 + k);

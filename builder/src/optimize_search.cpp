@@ -418,11 +418,14 @@ int refineTopology(const Target& target, Model& model, const TopologyOptions& op
     const double current = scoreOf(s).value();
     const auto ranked = worstSpheres(s, target.points);
     bool improved = false;
-    const size_t nv = 3;  // variants: two-way split along the axis, toward the gap, plate
+    // Variants: split in two along the axis, toward the gap, into a plate. The last two serve a
+    // mesh point that the model misses; for a bulge (a sphere-mesh side worst) only the first
+    // runs (no plate was ever kept there in the paper meshes' traces, and plates cost the most).
+    const size_t nv = 3;
     for (size_t t = 0; t < nv * ranked.size() && t < nv * size_t(options.splitCandidates); ++t) {
       const size_t r = t / nv;
       const int variant = int(t % nv);
-      if (variant == 1 && !ranked[r].meshSide) continue;
+      if (variant >= 1 && !ranked[r].meshSide) continue;
       Model m = variant == 2 ? plateSphere(target, s, ranked[r].sphere)
                              : splitSphere(target, s, ranked[r], variant);
       if (m.spheres.empty()) continue;
