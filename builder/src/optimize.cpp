@@ -57,12 +57,8 @@ detail::FitOptions finalFit(double power) {
 // Starting powers of the final fits, each run from the search's result: the p-mean is not
 // convex and a sharper start lands in another local minimum, better on some meshes (Foot
 // 1.23% -> 1.02%) and worse on others (Bunny 2.76% -> 3.07%, its inner samples overfitted),
-// so both run and the check measure picks. A third (12) runs on meshes of at most
-// kThirdFitTriangles triangles, whose pipelines have the time for it (a fit's mesh queries cost
-// more on larger meshes, and the camel's pipeline is already the slowest): Bunny 2.51% -> 2.29%
-// on seed 1, no worse elsewhere.
-constexpr double kFinalPowers[] = {8.0, 16.0, 12.0};
-constexpr size_t kThirdFitTriangles = 1000;
+// so both run and the check measure picks.
+constexpr double kFinalPowers[] = {8.0, 16.0};
 
 }  // namespace
 
@@ -218,8 +214,7 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
     // max is what they minimise, and a bulge between samples is what the check then finds (Foot
     // B->A 1.11% -> 1.04%); one outer iteration fewer pays for it.
     target.boundarySamples = settings.boundarySamples * 8 / 5;
-    const size_t fits = mesh.triangles.size() <= kThirdFitTriangles ? 3 : 2;
-    for (size_t k = 0; k < fits; ++k) {
+    for (size_t k = 0; k < std::size(kFinalPowers); ++k) {
       m = searched;
       detail::addWorstPoints(target, m, dense, keep, settings.seed + 7778 + k);
       detail::fitModel(target, m, finalFit(kFinalPowers[k]));
