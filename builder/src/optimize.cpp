@@ -1,8 +1,9 @@
 // The optimiser's pipeline (optimize.h): SQEM at a finer resolution, a collapse to the target
 // with the measured two-sided distance as its cost (connectivity_search.cpp), a topology search
-// at the target count (optimize_search.cpp: split-merge and element moves), a final continuous
-// fit (fit.cpp), and a check measure that picks the best of the stages' results and the plain
-// SQEM result, so that the optimiser never returns something worse than what it was given.
+// at the target count (optimize_search.cpp: split-merge, plate and element moves), final
+// continuous fits from two starting powers (fit.cpp), and a check measure that picks the best of
+// the stages' results and the plain SQEM result, so that the optimiser never returns something
+// worse than what it was given.
 #include "spheremesh/optimize.h"
 
 #include <algorithm>
