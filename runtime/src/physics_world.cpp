@@ -39,30 +39,25 @@ glm::vec3 clampLength(glm::vec3 v, float max) {
   return v * (max / std::sqrt(l2));
 }
 
-// Müller et al. 2020, eq. 2-3: w = 1/m + (r x n)^T I^-1 (r x n).
-float generalizedInverseMass(const RigidBody& b, const glm::mat3& invInertia, glm::vec3 r,
-                             glm::vec3 n) {
-  if (!b.movable()) return 0.0f;
-  glm::vec3 rn = glm::cross(r, n);
-  return b.inverseMass + glm::dot(rn, invInertia * rn);
-}
-
 // Eq. 6-9: a positional impulse p at offset r moves the centre by p/m and turns by I^-1 (r x p).
 // |x| <= |x|_1: a bound without a square root.
 float norm1(glm::vec3 v) {
   return std::abs(v.x) + std::abs(v.y) + std::abs(v.z);
 }
 
-void applyPositionImpulse(RigidBody& b, const glm::mat3& invInertia, glm::vec3 r, glm::vec3 p) {
-  if (!b.movable()) return;
-  glm::vec3 dx = p * b.inverseMass;
+// Moves a movable body by dx and turns it by w (both overloads of applyPositionImpulse()).
+void moveAndTurn(RigidBody& b, glm::vec3 dx, glm::vec3 w) {
   b.position += dx;
-  glm::vec3 w = invInertia * glm::cross(r, p);
   // normalize(q + (w, 0) q / 2) turns by 2 atan(|w| / 2) <= |w|.
   b.sweptDistance += norm1(dx) + norm1(w) * b.boundingRadius;
   b.sweptAngle += norm1(w);
   glm::quat dq(0.0f, w.x, w.y, w.z);
   b.orientation = glm::normalize(b.orientation + 0.5f * (dq * b.orientation));
+}
+
+void applyPositionImpulse(RigidBody& b, const glm::mat3& invInertia, glm::vec3 r, glm::vec3 p) {
+  if (!b.movable()) return;
+  moveAndTurn(b, p * b.inverseMass, invInertia * glm::cross(r, p));
 }
 
 // An impulse direction n at offset r of a body, with what the impulse then reuses: w of eq. 2-3
@@ -74,6 +69,7 @@ struct Lever {
   float w = 0.0f;        // 1/m + (r x n)^T I^-1 (r x n)
 };
 
+// Müller et al. 2020, eq. 2-3: w = 1/m + (r x n)^T I^-1 (r x n), with its turn.
 Lever lever(const RigidBody& b, const glm::mat3& invInertia, glm::vec3 r, glm::vec3 n) {
   Lever l;
   l.n = n;
@@ -84,16 +80,16 @@ Lever lever(const RigidBody& b, const glm::mat3& invInertia, glm::vec3 r, glm::v
   return l;
 }
 
+// The generalized inverse mass alone (the particle contacts, which apply impulses by vector).
+float generalizedInverseMass(const RigidBody& b, const glm::mat3& invInertia, glm::vec3 r,
+                             glm::vec3 n) {
+  return lever(b, invInertia, r, n).w;
+}
+
 // applyPositionImpulse() of lambda n, n and its turn taken from @p l.
 void applyPositionImpulse(RigidBody& b, const Lever& l, float lambda) {
   if (!b.movable()) return;
-  const glm::vec3 dx = (lambda * b.inverseMass) * l.n;
-  b.position += dx;
-  const glm::vec3 w = lambda * l.turn;
-  b.sweptDistance += norm1(dx) + norm1(w) * b.boundingRadius;
-  b.sweptAngle += norm1(w);
-  glm::quat dq(0.0f, w.x, w.y, w.z);
-  b.orientation = glm::normalize(b.orientation + 0.5f * (dq * b.orientation));
+  moveAndTurn(b, (lambda * b.inverseMass) * l.n, lambda * l.turn);
 }
 
 // applyVelocityImpulse() of j n, n and its turn taken from @p l.
@@ -756,12 +752,11 @@ void PhysicsWorld::detectBodyContacts(float dt) {
         const glm::vec3 onAxisB =
             cb.corners[0].center + w.t * (cb.corners[1].center - cb.corners[0].center);
         const glm::vec3 onAxisA = a0.center + w.s * (a1.center - a0.center);
-        witnessesIJ.push_back({la0.center + w.s * (la1.center - la0.center),
-                               onAxisB + rb * w.normal - b.localCenter, w.normal, ra, w.gap,
-                               glm::length(onAxisA - b.localCenter)});
+        const glm::vec3 centreA = la0.center + w.s * (la1.center - la0.center);
+        witnessesIJ.push_back({centreA, onAxisB + rb * w.normal - b.localCenter, w.normal, ra,
+                               w.gap, glm::length(onAxisA - b.localCenter)});
         // The same witness from j's side, in i's body frame (its origin is i's centre of mass).
         const glm::vec3 e = bToA * w.normal;
-        const glm::vec3 centreA = la0.center + w.s * (la1.center - la0.center);
         witnessesJI.push_back({onAxisB - b.localCenter, centreA - ra * e, -e, rb, w.gap,
                                glm::length(onAxisB - aOriginInB)});
       }
