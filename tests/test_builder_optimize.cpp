@@ -122,6 +122,40 @@ TEST(Optimize, InverseModeFindsTheFewestSpheres) {
   const OptimizeResult r = buildOptimized(mesh, {}, s);
   EXPECT_EQ(r.build.mesh.spheres.size(), 2u);
   EXPECT_LT(worst(measure(mesh, r.build.mesh, s.checkSamples, s.seed)), 1.0f);
+  EXPECT_TRUE(r.optimize.boundMet);
+}
+
+// A bound no sphere-mesh reaches (the capsule's 16-sided facets alone are about 0.3% of the
+// diagonal from any round surface): said in the report, and the best result found returned,
+// better than the 64-sphere SQEM start.
+TEST(Optimize, InverseModeReportsAnUnreachableBound) {
+  const TriangleMesh mesh = makeCapsule(0.5f, 1.5f, 16, 4, 6);
+  OptimizeSettings s;
+  s.maxHausdorffPercent = 0.01;
+  s.meshSamples = 1000;
+  s.boundarySamples = 800;
+  const OptimizeResult r = buildOptimized(mesh, {}, s);
+  EXPECT_FALSE(r.optimize.boundMet);
+  const float got = worst(measure(mesh, r.build.mesh, s.checkSamples, s.seed));
+  EXPECT_GT(got, 0.01f);
+  EXPECT_LE(got, std::max(r.optimize.sqemAbPercent, r.optimize.sqemBaPercent) + 1e-4);
+}
+
+// The foot under 1.1% (the forward mode at 14 spheres gets about 1.0%): the inverse mode polishes
+// up to two of the counts it collapses to; before, with the collapse alone, it found nothing
+// under 1.1% and returned the 64-sphere SQEM result at 3.04% without saying so. Which counts it
+// tries follows the collapse's sampled errors: from the file as the CLI reads it (unprepared) it
+// finds 14 spheres, from the prepared mesh read here 21.
+TEST(Optimize, InverseModeReachesTheFootsTweakedCount) {
+  const std::filesystem::path path = std::filesystem::path(SPHEREMESH_SHARED_MESHES) / "foot.obj";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " absent";
+  const TriangleMesh mesh = readTriangleMesh(path.string());
+  OptimizeSettings s;
+  s.maxHausdorffPercent = 1.1;
+  const OptimizeResult r = buildOptimized(mesh, {}, s);
+  EXPECT_TRUE(r.optimize.boundMet);
+  EXPECT_LE(r.build.mesh.spheres.size(), 24u);
+  EXPECT_LT(worst(measure(mesh, r.build.mesh, 50000, 7)), 1.1f);
 }
 
 // The seed paper's foot at the hand-tweaked 14 spheres: better than the reference editor's

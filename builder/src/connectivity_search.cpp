@@ -84,7 +84,7 @@ std::vector<std::pair<uint32_t, uint32_t>> candidatePairs(const Model& m) {
 }  // namespace
 
 void collapseMeasured(const Target& target, Model& model, const SearchOptions& options,
-                      std::vector<Model>* snapshots) {
+                      std::vector<Snapshot>* snapshots) {
   const auto t0 = Clock::now();
   model = canonicalModel(model);
   fitModel(target, model, options.stepFit);
@@ -102,12 +102,13 @@ void collapseMeasured(const Target& target, Model& model, const SearchOptions& o
       // bound, stop at the second step in a row above it; before that, keep collapsing (a fine
       // SQEM start can be worse than a coarser fitted model, e.g. on a capsule).
       const Score now = scoreOf(s);
-      if (std::max(now.maxA, now.maxB) > options.maxHausdorff) {
+      const double error = std::max(now.maxA, now.maxB);
+      if (snapshots) snapshots->push_back({s.model, error});
+      if (error > options.maxHausdorff) {
         if (underBound && ++overInARow >= 2) break;
       } else {
         underBound = true;
         overInARow = 0;
-        if (snapshots) snapshots->push_back(s.model);
       }
     }
     // With a budget that ran out, the steps get cheaper (midpoint merges, no refit); off by
@@ -149,7 +150,10 @@ void collapseMeasured(const Target& target, Model& model, const SearchOptions& o
     // the best-ranked ones with midpoint merges: the step count then grows with the log of the
     // sphere count instead of linearly.
     const size_t goal = inverse ? 1 : std::max<size_t>(1, options.targetSpheres);
-    const size_t batch = std::max<size_t>(1, std::min((count - goal) / 4, count / 12));
+    // The inverse mode keeps every count below 32 for its snapshots, and halves the steps above
+    // (the foot's collapse from 64 took 7.5 s in steps of count / 12).
+    const size_t perStep = inverse && count > 32 ? 6 : 12;
+    const size_t batch = std::max<size_t>(1, std::min((count - goal) / 4, count / perStep));
     Model next = s.model;
     std::vector<char> used(count, 0);
     auto merge = [&](uint32_t i, uint32_t j, const glm::dvec4& merged) {

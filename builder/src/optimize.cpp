@@ -103,6 +103,71 @@ SphereMesh optimizeSphereMesh(const TriangleMesh& mesh, const SphereMesh& model,
   return out;
 }
 
+namespace {
+
+// A candidate and its check measure, whose sphere-mesh -> mesh side is raised to the partwise
+// maximum on the boundary (the check's random samples can miss a thin bulge).
+struct Checked {
+  SphereMesh mesh;
+  AssessmentResult q;
+  bool measured = false;  // false: nothing checked yet
+};
+
+Checked check(const TriangleMesh& mesh, const detail::Target& target, const detail::Model& model,
+              const OptimizeSettings& settings) {
+  Checked c;
+  c.mesh = detail::toSphereMesh(model);
+  c.q = measure(mesh, c.mesh, settings.checkSamples, settings.seed);
+  c.q.sphereMeshToMesh.maxPercent =
+      std::max(c.q.sphereMeshToMesh.maxPercent,
+               float(100.0 * detail::partwiseMaxDistance(target, model, 16, settings.seed + 5) /
+                     target.diagonal));
+  c.measured = true;
+  return c;
+}
+
+// The stages after the collapse, at the model's sphere count: the topology search on the coarse
+// target, then the final fits from each starting power on the full one. Returns the best of the
+// model as given and each stage's result on the check measure (a stage can lower the sampled
+// error that it optimises and still raise the densely measured one: a fit that overfits the
+// boundary samples, a move kept on a lucky draw). The targets are copies: the worst dense
+// samples join them.
+Checked polish(const TriangleMesh& mesh, detail::Target target, detail::Target coarse,
+               detail::Model m, const OptimizeSettings& settings, Clock::time_point t0,
+               size_t* moves) {
+  Checked best = check(mesh, target, m, settings);
+  auto consider = [&](const detail::Model& model) {
+    Checked c = check(mesh, target, model, settings);
+    if (worst(c.q) < worst(best.q)) best = std::move(c);
+  };
+  // The collapse's sparse samples miss spots that a dense measure finds; add the worst of
+  // those (an active set for the max), and again before each final fit.
+  const size_t dense = 10 * settings.meshSamples, keep = settings.meshSamples / 10;
+  detail::addWorstPoints(target, m, dense, keep, settings.seed + 7777);
+  detail::addWorstPoints(coarse, m, dense, keep, settings.seed + 7777);
+  detail::TopologyOptions to;
+  if (settings.timeBudgetMs > 0.0)
+    to.timeBudgetMs = std::max(1.0, settings.timeBudgetMs * 0.85 - msSince(t0));
+  *moves = size_t(detail::refineTopology(coarse, m, to));
+  trace("topology search", t0, &target, &m, &mesh);
+  consider(m);
+  const detail::Model searched = m;
+  // The final fits see more of the boundary than the search's steps (1.6x): their sampled
+  // max is what they minimise, and a bulge between samples is what the check then finds (Foot
+  // B->A 1.11% -> 1.04%); one outer iteration fewer pays for it.
+  target.boundarySamples = settings.boundarySamples * 8 / 5;
+  for (size_t k = 0; k < std::size(kFinalPowers); ++k) {
+    m = searched;
+    detail::addWorstPoints(target, m, dense, keep, settings.seed + 7778 + k);
+    detail::fitModel(target, m, finalFit(kFinalPowers[k]));
+    trace("final fit", t0, &target, &m, &mesh);
+    consider(m);
+  }
+  return best;
+}
+
+}  // namespace
+
 OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& build,
                               const OptimizeSettings& settings) {
   const auto t0 = Clock::now();
@@ -114,13 +179,27 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
   if (b.targetSpheres == 0) b.targetSpheres = 64;
   detail::Target target =
       detail::makeTarget(mesh, settings.meshSamples, settings.boundarySamples, settings.seed);
+  // The topology search tries many moves, each refitted: it runs on half the samples and at
+  // most as many of the vertices (its verdicts are checked on the dense check measure, and the
+  // worst dense samples join it); the collapse, whose ranking of pairs decides the structure,
+  // and the final fit use them all.
+  const detail::Target coarse =
+      detail::makeTarget(mesh, settings.meshSamples / 2, settings.boundarySamples / 2,
+                         settings.seed, settings.meshSamples / 2);
   detail::SearchOptions so;
   so.targetSpheres = b.targetSpheres;
   so.timeBudgetMs = settings.timeBudgetMs * 0.7;
 
   if (inverse) {
-    // Start fine enough to be under the bound, collapse with measured cost while the sampled
-    // error stays under it, then take the smallest snapshot that passes the check.
+    // Start fine, collapse with the measured cost past the bound (each count's model is kept
+    // with its sampled error), then search the counts: the smallest whose collapsed model
+    // passes the check is the fallback; below it, two counts at most are polished (topology
+    // search and final fits, as in the forward mode, which take a collapsed model to 0.5-0.95
+    // of its error): first the smallest within kPolishReach of the bound, then, if that fails,
+    // the smallest whose error the first polish's ratio would take under the bound. A count of
+    // polishes, not a clock, so the result does not depend on the machine.
+    constexpr double kCollapseReach = 2.0, kPolishReach = 1.3;
+    const double bound = settings.maxHausdorffPercent;
     BuildSettings fine = b;
     fine.targetSpheres = 64;
     result.build = buildSphereMesh(mesh, fine);
@@ -130,31 +209,64 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
     rep.sqemAbPercent = start.meshToSphereMesh.maxPercent;
     rep.sqemBaPercent = start.sphereMeshToMesh.maxPercent;
     detail::Model m = detail::toModel(result.build.mesh);
-    so.maxHausdorff = settings.maxHausdorffPercent / 100.0 * target.diagonal;
-    std::vector<detail::Model> snapshots;
+    so.maxHausdorff = kCollapseReach * bound / 100.0 * target.diagonal;
+    std::vector<detail::Snapshot> snapshots;  // largest first
     detail::collapseMeasured(target, m, so, &snapshots);
-    SphereMesh chosen = result.build.mesh;
-    AssessmentResult chosenQ = start;
+    trace("measured collapse", t0);
+    // The chosen result: the fewest spheres that pass the check (3% under the bound: its 20000
+    // samples can miss a slightly worse spot that a denser assessment finds); else the best seen.
+    Checked chosen;
+    chosen.mesh = result.build.mesh;
+    chosen.q = start;
+    bool met = worst(start) <= 0.97 * bound;
     rep.keptSqem = true;
+    auto offer = [&](Checked c) {
+      const bool passes = worst(c.q) <= 0.97 * bound;
+      const bool better = passes ? !met || c.mesh.spheres.size() < chosen.mesh.spheres.size() ||
+                                       (c.mesh.spheres.size() == chosen.mesh.spheres.size() &&
+                                        worst(c.q) < worst(chosen.q))
+                                 : !met && worst(c.q) < worst(chosen.q);
+      if (better) chosen = std::move(c), rep.keptSqem = false;
+      met = met || passes;
+    };
+    const double diagonalPercent = 100.0 / target.diagonal;
+    // The fallback: the smallest collapsed model under the bound that the check confirms.
     for (size_t k = snapshots.size(); k-- > 0;) {
-      detail::Model s = snapshots[k];
-      const SphereMesh candidate = detail::toSphereMesh(s);
-      const AssessmentResult q = measure(mesh, candidate, settings.checkSamples, settings.seed);
-      // A 3% margin: the check's 20000 samples can miss a slightly worse spot that a denser
-      // assessment (e.g. --assess with 100000 samples) finds.
-      if (worst(q) <= 0.97 * settings.maxHausdorffPercent) {
-        if (candidate.spheres.size() < chosen.spheres.size() || worst(chosenQ) > worst(q)) {
-          chosen = candidate;
-          chosenQ = q;
-          rep.keptSqem = false;
-        }
-        break;
-      }
+      if (snapshots[k].error * diagonalPercent > bound) continue;
+      Checked c = check(mesh, target, snapshots[k].model, settings);
+      const bool passes = worst(c.q) <= 0.97 * bound;
+      offer(std::move(c));
+      if (passes) break;
     }
-    rep.collapses = rep.startSpheres - chosen.spheres.size();
-    rep.abPercent = chosenQ.meshToSphereMesh.maxPercent;
-    rep.baPercent = chosenQ.sphereMeshToMesh.maxPercent;
-    result.build.mesh = chosen;
+    // Polishes the smallest count above @p above whose collapsed model is within @p reach of
+    // the bound, or failing that the one of lowest error, below the fewest spheres that passed;
+    // returns polished / collapsed error, 0 when it passed or nothing was left to try.
+    auto polishWithin = [&](double reach, size_t above) {
+      size_t pick = SIZE_MAX, lowest = SIZE_MAX;
+      for (size_t k = snapshots.size(); k-- > 0;) {
+        const size_t count = snapshots[k].model.spheres.size();
+        if (count <= above) continue;
+        if (met && count >= chosen.mesh.spheres.size()) break;
+        if (lowest == SIZE_MAX || snapshots[k].error < snapshots[lowest].error) lowest = k;
+        if (pick == SIZE_MAX && snapshots[k].error * diagonalPercent <= reach * bound) pick = k;
+      }
+      if (pick == SIZE_MAX) pick = lowest;
+      if (pick == SIZE_MAX) return std::pair<double, size_t>(0.0, 0);
+      size_t moves = 0;
+      Checked c = polish(mesh, target, coarse, snapshots[pick].model, settings, t0, &moves);
+      const bool passes = worst(c.q) <= 0.97 * bound;
+      const double ratio = worst(c.q) / (snapshots[pick].error * diagonalPercent);
+      if (passes) rep.connectivityMoves = moves;
+      offer(std::move(c));
+      return std::pair<double, size_t>(passes ? 0.0 : ratio, snapshots[pick].model.spheres.size());
+    };
+    const auto [ratio, failedAt] = polishWithin(kPolishReach, 0);
+    if (ratio > 0.0) polishWithin(0.9 / ratio, failedAt);
+    rep.boundMet = met;
+    rep.collapses = rep.startSpheres - chosen.mesh.spheres.size();
+    rep.abPercent = chosen.q.meshToSphereMesh.maxPercent;
+    rep.baPercent = chosen.q.sphereMeshToMesh.maxPercent;
+    result.build.mesh = chosen.mesh;
   } else {
     result.build = buildSphereMesh(mesh, b);
     const AssessmentResult sqem =
@@ -173,58 +285,19 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
     }
     rep.startSpheres = m.spheres.size();
     trace("sqem builds and checks", t0);
-    // The topology search tries many moves, each refitted: it runs on half the samples and at
-    // most as many of the vertices (its verdicts are checked below on the dense check measure,
-    // and the worst dense samples join it); the collapse, whose ranking of pairs decides the
-    // structure, and the final fit use them all.
-    detail::Target coarse =
-        detail::makeTarget(mesh, settings.meshSamples / 2, settings.boundarySamples / 2,
-                           settings.seed, settings.meshSamples / 2);
     detail::collapseMeasured(target, m, so, nullptr);
     trace("measured collapse", t0, &target, &m, &mesh);
     rep.collapses = rep.startSpheres - m.spheres.size();
-    // The check measure picks among the stages' results: a stage can lower the sampled error
-    // that it optimises and still raise the densely measured one (a fit that overfits the
-    // boundary samples, a move kept on a lucky draw).
-    SphereMesh best = result.build.mesh;
-    AssessmentResult bestQ = sqem;
-    rep.keptSqem = true;
-    auto consider = [&](const detail::Model& model) {
-      const SphereMesh candidate = detail::toSphereMesh(model);
-      AssessmentResult q = measure(mesh, candidate, settings.checkSamples, settings.seed);
-      q.sphereMeshToMesh.maxPercent =
-          std::max(q.sphereMeshToMesh.maxPercent,
-                   float(100.0 * detail::partwiseMaxDistance(target, model, 16, settings.seed + 5) /
-                         target.diagonal));
-      if (worst(q) < worst(bestQ)) best = candidate, bestQ = q, rep.keptSqem = false;
-    };
-    consider(m);
-    // The collapse's sparse samples miss spots that a dense measure finds; add the worst of
-    // those (an active set for the max), and again before the final fit.
-    const size_t dense = 10 * settings.meshSamples, keep = settings.meshSamples / 10;
-    detail::addWorstPoints(target, m, dense, keep, settings.seed + 7777);
-    detail::addWorstPoints(coarse, m, dense, keep, settings.seed + 7777);
-    detail::TopologyOptions to;
-    if (settings.timeBudgetMs > 0.0)
-      to.timeBudgetMs = std::max(1.0, settings.timeBudgetMs * 0.85 - msSince(t0));
-    rep.connectivityMoves = size_t(detail::refineTopology(coarse, m, to));
-    trace("topology search", t0, &target, &m, &mesh);
-    consider(m);
-    const detail::Model searched = m;
-    // The final fits see more of the boundary than the search's steps (1.6x): their sampled
-    // max is what they minimise, and a bulge between samples is what the check then finds (Foot
-    // B->A 1.11% -> 1.04%); one outer iteration fewer pays for it.
-    target.boundarySamples = settings.boundarySamples * 8 / 5;
-    for (size_t k = 0; k < std::size(kFinalPowers); ++k) {
-      m = searched;
-      detail::addWorstPoints(target, m, dense, keep, settings.seed + 7778 + k);
-      detail::fitModel(target, m, finalFit(kFinalPowers[k]));
-      trace("final fit", t0, &target, &m, &mesh);
-      consider(m);
+    // The check picks between the polished result and SQEM alone.
+    Checked best = polish(mesh, target, coarse, m, settings, t0, &rep.connectivityMoves);
+    rep.keptSqem = !(worst(best.q) < worst(sqem));
+    if (!rep.keptSqem) {
+      result.build.mesh = best.mesh;
+    } else {
+      best.q = sqem;
     }
-    result.build.mesh = best;
-    rep.abPercent = bestQ.meshToSphereMesh.maxPercent;
-    rep.baPercent = bestQ.sphereMeshToMesh.maxPercent;
+    rep.abPercent = best.q.meshToSphereMesh.maxPercent;
+    rep.baPercent = best.q.sphereMeshToMesh.maxPercent;
   }
   result.build.report.counts = countElements(result.build.mesh);
   rep.optimizeMs = msSince(t0);

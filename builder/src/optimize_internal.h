@@ -220,7 +220,7 @@ SampledError sampledError(const Target& target, const Model& model);
 // The connectivity search state and moves (connectivity_search.cpp).
 struct SearchOptions {
   size_t targetSpheres = 0;    // collapse down to this (0: no target)
-  double maxHausdorff = -1.0;  // inverse mode: stop before the sampled error passes this
+  double maxHausdorff = -1.0;  // inverse mode: collapse until the sampled error passes this
   FitOptions stepFit{1, 8, 12.0, 1.0, false};
   int newBoundarySamples = 192;
   int refinePairs = 8;        // pairs, best first, whose end-sphere merges are also tried
@@ -228,11 +228,18 @@ struct SearchOptions {
   double timeBudgetMs = 0.0;  // > 0: cheaper steps once spent (makes results load-dependent)
 };
 
+// A model on the way of the inverse mode's collapse, with its sampled two-sided maximum
+// (absolute).
+struct Snapshot {
+  Model model;
+  double error = 0.0;
+};
+
 // Collapses @p model with a measured-error cost until the target is reached (or, in the inverse
-// mode, until the next collapse would pass the bound), refitting after every collapse. In the
-// inverse mode, @p snapshots receives every model that met the bound, largest first.
+// mode, until the sampled error stays past options.maxHausdorff), refitting after every
+// collapse. In the inverse mode, @p snapshots receives every model on the way, largest first.
 void collapseMeasured(const Target& target, Model& model, const SearchOptions& options,
-                      std::vector<Model>* snapshots);
+                      std::vector<Snapshot>* snapshots);
 
 // How the topology search (optimize_search.cpp) runs; every limit is a count, so the result does
 // not depend on the machine.

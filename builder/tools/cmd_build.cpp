@@ -116,6 +116,15 @@ int run(const std::vector<std::string>& argv) {
   writeSphereMesh(result.mesh, *output, writeOptions);
 
   const BuildReport& r = result.report;
+  const bool inverse = optimizeSettings.maxHausdorffPercent > 0.0;
+  // Not an error (the file holds the best result found), but not what was asked: said on
+  // stderr, even with --json, so that a script sees it.
+  if (inverse && !optimized.optimize.boundMet)
+    std::fprintf(stderr,
+                 "warning: no sphere-mesh found under %g%% (two-sided, of the diagonal); wrote "
+                 "the best found: %.2f%% / %.2f%% with %zu spheres\n",
+                 optimizeSettings.maxHausdorffPercent, optimized.optimize.abPercent,
+                 optimized.optimize.baPercent, r.counts.spheres);
   AssessmentResult quality;
   if (parsed.has("--assess")) {
     AssessmentSettings as;
@@ -138,9 +147,13 @@ int run(const std::vector<std::string>& argv) {
           ", \"optimize\": {\"start_spheres\": %zu, \"collapses\": %zu, "
           "\"connectivity_moves\": %zu, \"kept_sqem\": %s, \"sqem_ab_percent\": %.4f, "
           "\"sqem_ba_percent\": %.4f, \"ab_percent\": %.4f, \"ba_percent\": %.4f, "
-          "\"time_ms\": %.3f}",
+          "\"time_ms\": %.3f",
           o.startSpheres, o.collapses, o.connectivityMoves, o.keptSqem ? "true" : "false",
           o.sqemAbPercent, o.sqemBaPercent, o.abPercent, o.baPercent, o.optimizeMs);
+      if (inverse)
+        std::printf(", \"max_hausdorff_percent\": %.4f, \"bound_met\": %s",
+                    optimizeSettings.maxHausdorffPercent, o.boundMet ? "true" : "false");
+      std::printf("}");
     }
     if (parsed.has("--assess"))
       std::printf(", \"assessment\": %s", assessmentJson(quality).c_str());
@@ -166,6 +179,9 @@ int run(const std::vector<std::string>& argv) {
                 o.keptSqem ? " (SQEM alone was better: kept)" : "");
     std::printf("           check %.2f%% / %.2f%% (SQEM alone %.2f%% / %.2f%%)\n", o.abPercent,
                 o.baPercent, o.sqemAbPercent, o.sqemBaPercent);
+    if (inverse && o.boundMet)
+      std::printf("bound      under %g%%: %zu spheres\n", optimizeSettings.maxHausdorffPercent,
+                  r.counts.spheres);
   }
   std::printf("wrote      %s\n", output->c_str());
   if (parsed.has("--assess")) {

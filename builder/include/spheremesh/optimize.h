@@ -52,7 +52,9 @@ struct OptimizeReport {
   size_t collapses = 0;          ///< Measured-cost collapses performed.
   size_t connectivityMoves = 0;  ///< Element and split-merge moves accepted.
   bool keptSqem = false;         ///< True when the plain SQEM result was better and returned.
-  double optimizeMs = 0.0;       ///< Time of the optimisation (SQEM builds included).
+  /// Inverse mode: false when no result passed the check under the bound (the best is returned).
+  bool boundMet = true;
+  double optimizeMs = 0.0;  ///< Time of the optimisation (SQEM builds included).
 };
 
 /// A result of buildOptimized().
