@@ -235,6 +235,10 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
       if (snapshots[k].error * diagonalPercent > bound) continue;
       Checked c = check(mesh, target, snapshots[k].model, settings);
       const bool passes = worst(c.q) <= 0.97 * bound;
+      if (std::getenv("SPHEREMESH_OPTIMIZE_TRACE"))
+        std::fprintf(stderr, "optimize: collapsed %zu spheres: sampled %.2f%%, check %.2f%%\n",
+                     snapshots[k].model.spheres.size(), snapshots[k].error * diagonalPercent,
+                     worst(c.q));
       offer(std::move(c));
       if (passes) break;
     }
@@ -256,6 +260,10 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
       Checked c = polish(mesh, target, coarse, snapshots[pick].model, settings, t0, &moves);
       const bool passes = worst(c.q) <= 0.97 * bound;
       const double ratio = worst(c.q) / (snapshots[pick].error * diagonalPercent);
+      if (std::getenv("SPHEREMESH_OPTIMIZE_TRACE"))
+        std::fprintf(stderr, "optimize: polished %zu spheres: sampled %.2f%% -> check %.2f%%\n",
+                     snapshots[pick].model.spheres.size(), snapshots[pick].error * diagonalPercent,
+                     worst(c.q));
       if (passes) rep.connectivityMoves = moves;
       offer(std::move(c));
       return std::pair<double, size_t>(passes ? 0.0 : ratio, snapshots[pick].model.spheres.size());
