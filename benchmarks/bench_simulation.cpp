@@ -81,7 +81,8 @@ void BM_AnimatedClothOnSphereMesh(benchmark::State& state) {
 BENCHMARK(BM_AnimatedClothOnSphereMesh)->Unit(benchmark::kMillisecond)->Iterations(60);
 
 // The pile of BM_RigidPile, built and warmed up the same way.
-void buildPile(sm::PhysicsWorld& world, int n, const std::shared_ptr<const sm::Shape>& shape) {
+void buildPile(sm::PhysicsWorld& world, int n, const std::shared_ptr<const sm::Shape>& shape,
+               int warmUp = 60) {
   for (int i = 0; i < n; ++i) {
     sm::RigidBodyDef d;
     d.shape = shape;
@@ -90,7 +91,7 @@ void buildPile(sm::PhysicsWorld& world, int n, const std::shared_ptr<const sm::S
     d.density = 500.0f;
     world.createBody(d);
   }
-  for (int i = 0; i < 60; ++i) world.step();  // 1 s: the lower layers have landed
+  for (int i = 0; i < warmUp; ++i) world.step();  // 60: 1 s, the lower layers have landed
 }
 
 void BM_RigidPile(benchmark::State& state) {
@@ -103,6 +104,19 @@ void BM_RigidPile(benchmark::State& state) {
   state.counters["awake"] = world.stats().awakeBodies;
 }
 BENCHMARK(BM_RigidPile)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(30);
+
+// The same pile over its life, after @p warm-up steps: 0 (the layers still falling apart from
+// each other) and 300 (5 s: landed, but never all asleep: its one island keeps creeping, median
+// speed about 1 cm/s).
+void BM_RigidPileAfter(benchmark::State& state) {
+  sm::PhysicsWorld world;
+  auto shape = std::make_shared<const sm::Shape>(starMesh());
+  buildPile(world, 1000, shape, int(state.range(0)));
+  for (auto _ : state) world.step();
+  state.counters["contacts"] = world.stats().rigidContacts;
+  state.counters["awake"] = world.stats().awakeBodies;
+}
+BENCHMARK(BM_RigidPileAfter)->Arg(0)->Arg(300)->Unit(benchmark::kMillisecond)->Iterations(30);
 
 // What BM_RigidPile's steps do to the pile, so that speed-ups that change the contacts can be
 // checked for penetration: over the same 30 steps, the deepest overlap of any two bodies (exact
@@ -147,8 +161,8 @@ void BM_RigidPileOverlap(benchmark::State& state) {
 BENCHMARK(BM_RigidPileOverlap)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(30);
 
 #ifdef SPHEREMESH_HAVE_BULLET
-void BM_BulletRigidPile(benchmark::State& state) {
-  const int n = int(state.range(0));
+// Bullet's pile: @p n bodies, timed after @p warmUp steps.
+void bulletRigidPile(benchmark::State& state, int n, int warmUp) {
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher(&config);
   btDbvtBroadphase broadphase;
@@ -185,12 +199,20 @@ void BM_BulletRigidPile(benchmark::State& state) {
     bodies.push_back(std::make_unique<btRigidBody>(info));
     world.addRigidBody(bodies.back().get());
   }
-  for (int i = 0; i < 60; ++i) world.stepSimulation(1.0f / 60.0f, 1, 1.0f / 60.0f);
+  for (int i = 0; i < warmUp; ++i) world.stepSimulation(1.0f / 60.0f, 1, 1.0f / 60.0f);
   for (auto _ : state) world.stepSimulation(1.0f / 60.0f, 1, 1.0f / 60.0f);
   for (auto& b : bodies) world.removeRigidBody(b.get());
   world.removeRigidBody(&groundBody);
 }
+void BM_BulletRigidPile(benchmark::State& state) {
+  bulletRigidPile(state, int(state.range(0)), 60);
+}
 BENCHMARK(BM_BulletRigidPile)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(30);
+
+void BM_BulletRigidPileAfter(benchmark::State& state) {
+  bulletRigidPile(state, 1000, int(state.range(0)));
+}
+BENCHMARK(BM_BulletRigidPileAfter)->Arg(0)->Arg(300)->Unit(benchmark::kMillisecond)->Iterations(30);
 
 void BM_BulletClothOnCompound(benchmark::State& state) {
   const int n = int(state.range(0));
