@@ -570,14 +570,25 @@ void PhysicsWorld::detectBodyContacts(float dt) {
   for (RigidBody& b : bodies_) b.sweptDistance = b.sweptAngle = 0.0f;
   // Broad phase: sort and sweep over boxes grown by each body's travel in this step.
   std::vector<Aabb> boxes(n);
-  std::vector<float> travel(n, 0.0f);
+  std::vector<float> travel(n, 0.0f), spin(n, 0.0f);
+  std::vector<glm::vec3> velocity(n, glm::vec3(0.0f));
   for (size_t i = 0; i < n; ++i) {
     const RigidBody& b = bodies_[i];
-    if (b.type != RigidBodyType::Static && b.awake)
-      travel[i] =
-          (glm::length(b.linearVelocity) + glm::length(b.angularVelocity) * b.boundingRadius) * dt;
+    if (b.type != RigidBodyType::Static && b.awake) {
+      velocity[i] = b.linearVelocity;
+      spin[i] = glm::length(b.angularVelocity) * b.boundingRadius * dt;
+      travel[i] = glm::length(b.linearVelocity) * dt + spin[i];
+    }
     boxes[i] = expand(b.worldBounds(), travel[i] + 0.5f * settings_.contactMargin);
   }
+  // The speculative margin of a pair: how far the two can close in this step at their current
+  // velocities, which is their relative velocity's (gravity, the same for both, cancels), plus
+  // each one's turn at its bounding radius. Bodies falling side by side keep the bare margin;
+  // at most travel[i] + travel[j], so the boxes above still hold every pair.
+  auto pairMargin = [&](uint32_t i, uint32_t j) {
+    return settings_.contactMargin + glm::length(velocity[i] - velocity[j]) * dt + spin[i] +
+           spin[j];
+  };
   // A moving deforming collider wakes the sleeping bodies it may reach in this step (before the
   // broad phase, so that their pairs with other sleeping bodies are found too).
   for (const DeformingCollider& dc : colliders_) {
@@ -635,7 +646,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
         return b.type == RigidBodyType::Dynamic && !b.awake;
       };
       if (!sleeping(bi) && !sleeping(bj)) {
-        const float margin = settings_.contactMargin + travel[i] + travel[j];
+        const float margin = pairMargin(i, j);
         const glm::vec3 gap = bj.position - bi.position;
         const float reach = bi.boundingRadius + bj.boundingRadius + margin;
         if (glm::dot(gap, gap) >= reach * reach) continue;
@@ -897,7 +908,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     };
     if (bi.type == RigidBodyType::Dynamic && !bi.awake && moving(bj)) bi.awake = true;
     if (bj.type == RigidBodyType::Dynamic && !bj.awake && moving(bi)) bj.awake = true;
-    float margin = settings_.contactMargin + travel[i] + travel[j];
+    const float margin = pairMargin(i, j);
     // Bounding spheres about the centres of mass apart by more than the margin: no sample of
     // either can come within it of the other (boxes overlapping on all three axes say less).
     glm::vec3 gap = bj.position - bi.position;
