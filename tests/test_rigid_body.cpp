@@ -1,8 +1,8 @@
 // Rigid bodies with sphere-mesh shapes in a PhysicsWorld: resting on the ground and on static
-// sphere-mesh scenery, bounce, friction, stacking that settles and sleeps, kinematic pushing,
-// deforming (animated) colliders that lift and push bodies (thin ones too, which must not sink
-// into them), nearly parallel capsules at the edge of the contact margin, tunnelling at speed,
-// bad input, and a soak with bounded energy.
+// sphere-mesh scenery, bounce, friction (sliding, and a star's spin braked on the ground), stacking
+// that settles and sleeps, kinematic pushing, deforming (animated) colliders that lift and push
+// bodies (thin ones too, which must not sink into them), nearly parallel capsules at the edge of
+// the contact margin, tunnelling at speed, bad input, and a soak with bounded energy.
 
 #include <algorithm>
 #include <cmath>
@@ -135,6 +135,49 @@ TEST(RigidBody, FrictionStopsASlidingSlabAtTheCoulombDistance) {
   sm::RigidBodyId c = slippery.createBody(d);
   for (int i = 0; i < 60; ++i) slippery.step();
   EXPECT_NEAR(slippery.body(c).linearVelocity.x, 3.0f, 0.05f);
+}
+
+// Hub and five spokes, alternately 6 cm up and down: the pile benchmark's star of round cones.
+std::shared_ptr<const sm::Shape> star() {
+  sm::SphereMesh m;
+  m.spheres.push_back({{0, 0, 0}, 0.07f});
+  for (int i = 0; i < 5; ++i) {
+    const float a = 2.0f * 3.14159265f * float(i) / 5.0f;
+    m.spheres.push_back(
+        {{0.22f * std::cos(a), i % 2 ? 0.06f : -0.06f, 0.22f * std::sin(a)}, 0.04f});
+    m.segments.push_back({0, uint32_t(i + 1)});
+  }
+  return std::make_shared<const sm::Shape>(m);
+}
+
+// A star spinning about the vertical as it lands on its spokes: the friction at the corners
+// touching the ground brakes the spin to rest. Oracle: Coulomb friction on a load carried at
+// least at the spoke ends, 0.22 m out, stops a spin of w0 within w0 I / (mu m g 0.22) at most
+// twice over (the hub carries part of it, nearer the axis). With the contacts of the ground
+// solved one after the other, the first lifted the star off the others and carried it alone,
+// and the star turned freely about it: it never stopped (0.01 rad/s for good after landing).
+TEST(RigidBody, FrictionBrakesAStarSpinningOnTheGround) {
+  sm::PhysicsWorld w;
+  sm::RigidBodyDef d;
+  d.shape = star();
+  d.position = {0, 0.12f, 0};
+  d.angularVelocity = {0, 2.0f, 0};
+  d.allowSleep = false;
+  sm::RigidBodyId b = w.createBody(d);
+  const sm::RigidBody& body = w.body(b);
+  const float mu = 0.4f;  // sqrt(0.4 * 0.4): the default dynamic coefficients
+  const glm::mat3 inertia = glm::inverse(body.inverseInertiaLocal);
+  const float iy =
+      glm::dot(glm::vec3(0, 1, 0), glm::mat3_cast(body.orientation) * inertia *
+                                       glm::transpose(glm::mat3_cast(body.orientation)) *
+                                       glm::vec3(0, 1, 0));
+  const float stop = 2.0f * iy * body.inverseMass / (mu * 9.81f * 0.22f);
+  for (int i = 0; i < int(std::ceil(2.0f * stop * 60.0f)) + 30; ++i) w.step();
+  EXPECT_LT(glm::length(w.body(b).angularVelocity), 0.01f);
+  for (int i = 0; i < 300; ++i) w.step();
+  EXPECT_LT(glm::length(w.body(b).angularVelocity), 1e-3f);
+  EXPECT_LT(glm::length(w.body(b).linearVelocity), 1e-3f);
+  EXPECT_LT(glm::length(glm::vec2(w.body(b).position.x, w.body(b).position.z)), 0.05f);
 }
 
 TEST(RigidBody, StackOfSlabsSettlesAndSleeps) {

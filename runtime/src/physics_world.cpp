@@ -1261,6 +1261,11 @@ void PhysicsWorld::refreshInverseInertia() {
 
 void PhysicsWorld::solveBodyContacts(float h, float remaining) {
   const glm::mat3 zeroInertia(0.0f);
+  struct Active {
+    uint32_t contact;
+    float depth;
+  };
+  std::vector<Active> active;  // the contacts of a group in contact, at its starting pose
   const glm::vec3 gn = settings_.groundNormal;
   for (ContactGroup& g : contactGroups_) {
     g.solved = false;
@@ -1280,6 +1285,32 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
     const float sweptA0 = a.sweptDistance, sweptB0 = b ? b->sweptDistance : 0.0f;
     const float turnB0 = b ? b->sweptAngle : 0.0f;
     float lowest = INFINITY, reachMax = 0.0f;
+    // First every contact of the group at the pose the group starts from, then the corrections
+    // of those in contact, each 1/k of its own for k of them (mass splitting, Tonge et al. 2012):
+    // one after the other, the first contact of a resting face lifts the body off the others, so
+    // it alone carries the load and the friction, and the body turns freely about it (a star on
+    // the ground kept spinning at 0.01 rad/s, and a pile crept at about 1 cm/s, more with more
+    // friction). With one contact the result is the sequential one.
+    // The depth of contact c at the bodies' pose now, with its normal and points on a and b.
+    auto depth = [&](RigidContact& c, glm::vec3& n, glm::vec3& p1, glm::vec3& p2) {
+      const bool deforming = c.collider != kGround;
+      const glm::vec3 centre = a.toWorld(c.sampleLocal);
+      if (b) {
+        n = b->orientation * c.normal;
+        p2 = b->toWorld(c.anchor);
+        c.reach = glm::length(centre - b->position);
+      } else if (deforming) {
+        // The deforming surface moves linearly to where it is at the end of the step.
+        n = c.normal;
+        p2 = c.anchor - remaining * c.surfaceVelocity;
+      } else {
+        n = gn;
+      }
+      p1 = centre - c.sampleRadius * n;
+      if (!b && !deforming) p2 = p1 - (glm::dot(gn, p1) - settings_.groundHeight) * gn;
+      return glm::dot(p2 - p1, n);
+    };
+    active.clear();
     for (uint32_t ci = g.first; ci < g.end; ++ci) {
       RigidContact& c = bodyContacts_[ci];
       c.lambda = 0.0f;
@@ -1294,27 +1325,22 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
           continue;
         }
       }
-      glm::vec3 n, p2;
-      const glm::vec3 centre = a.toWorld(c.sampleLocal);
-      if (b) {
-        n = b->orientation * c.normal;
-        p2 = b->toWorld(c.anchor);
-        c.reach = glm::length(centre - b->position);
-      } else if (deforming) {
-        // The deforming surface moves linearly to where it is at the end of the step.
-        n = c.normal;
-        p2 = c.anchor - remaining * c.surfaceVelocity;
-      } else {
-        n = gn;
-      }
-      const glm::vec3 p1 = centre - c.sampleRadius * n;
-      if (!b && !deforming) p2 = p1 - (glm::dot(gn, p1) - settings_.groundHeight) * gn;
-      float d = glm::dot(p2 - p1, n);
+      glm::vec3 n, p1, p2(0.0f);
+      const float d = depth(c, n, p1, p2);
       c.gap = -d;
       lowest = std::min(lowest, c.gap);
       reachMax = std::max(reachMax, c.reach);
       if (!(d > 0.0f)) continue;
-      glm::vec3 rA = p1 - a.position, rB = b ? p2 - b->position : glm::vec3(0.0f);
+      c.n = n;
+      c.rA = p1 - a.position;
+      c.rB = b ? p2 - b->position : glm::vec3(0.0f);
+      active.push_back({ci, d});
+    }
+    const float share = active.empty() ? 0.0f : 1.0f / float(active.size());
+    for (const auto [ci, d] : active) {
+      RigidContact& c = bodyContacts_[ci];
+      const bool deforming = c.collider != kGround;
+      const glm::vec3 n = c.n, rA = c.rA, rB = c.rB;
       const glm::mat3& iA = inverseInertia_[c.a];
       const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
       // Only restitution reads it (solveBodyVelocities: e = 0 ignores it).
@@ -1327,15 +1353,41 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       }
       const Lever nA = lever(a, iA, rA, n), nB = b ? lever(*b, iB, rB, n) : Lever{};
       if (!(nA.w + nB.w > 0.0f)) continue;
-      float lambda = d / (nA.w + nB.w);
+      float lambda = share * d / (nA.w + nB.w);
       applyPositionImpulse(a, nA, lambda);
       if (b) applyPositionImpulse(*b, nB, -lambda);
       c.lambda = lambda;
       c.touched = true;
-      c.n = n;
-      c.rA = rA;
-      c.rB = rB;
       g.solved = true;
+    }
+    // Then what the split left, one after the other at the pose now, so that the depth is
+    // resolved as fast as by the sequential solve alone (1/k each left the pile about 1.5-3x
+    // deeper); the friction cone is each contact's whole multiplier.
+    if (active.size() > 1) {
+      for (const auto [ci, d0] : active) {
+        RigidContact& c = bodyContacts_[ci];
+        glm::vec3 n, p1, p2(0.0f);
+        const float d = depth(c, n, p1, p2);
+        if (!(d > 0.0f)) continue;
+        const glm::vec3 rA = p1 - a.position, rB = b ? p2 - b->position : glm::vec3(0.0f);
+        const Lever nA = lever(a, inverseInertia_[c.a], rA, n),
+                    nB = b ? lever(*b, inverseInertia_[c.b], rB, n) : Lever{};
+        if (!(nA.w + nB.w > 0.0f)) continue;
+        const float lambda = d / (nA.w + nB.w);
+        applyPositionImpulse(a, nA, lambda);
+        if (b) applyPositionImpulse(*b, nB, -lambda);
+        c.lambda += lambda;
+        c.touched = true;
+        g.solved = true;
+      }
+    }
+    for (const auto [ci, d] : active) {
+      RigidContact& c = bodyContacts_[ci];
+      if (!(c.lambda > 0.0f)) continue;
+      const bool deforming = c.collider != kGround;
+      const glm::vec3 n = c.n, rA = c.rA, rB = c.rB;
+      const glm::mat3& iA = inverseInertia_[c.a];
+      const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
       // Static friction (section 3.5): undo the relative tangential motion of the contact points
       // over the substep while the needed multiplier stays within the friction cone.
       // The body point at rA now (R localA = rA, so no turn is needed) against where that body
@@ -1356,7 +1408,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       glm::vec3 t = dpt / len;
       const Lever tA = lever(a, iA, rA, t), tB = b ? lever(*b, iB, rB, t) : Lever{};
       float lambdaT = len / (tA.w + tB.w);
-      if (lambdaT < c.staticFriction * lambda) {
+      if (lambdaT < c.staticFriction * c.lambda) {
         applyPositionImpulse(a, tA, -lambdaT);
         if (b) applyPositionImpulse(*b, tB, lambdaT);
       }
