@@ -12,7 +12,11 @@
 /// at detection, moving with the body (Müller et al. 2020, section 3.5). The contacts of one
 /// body against one other thing form a group; a substep skips a contact, or a whole group, when
 /// a bound on the two bodies' relative motion since it was last evaluated shows its gap cannot
-/// have closed (the same result as evaluating it, for less).
+/// have closed (the same result as evaluating it, for less). Within a group the contacts in
+/// contact are first corrected together at the group's starting pose, each by its share (mass
+/// splitting, Tonge et al. 2012), then what is left one after the other, so that every corner of
+/// a resting face carries load and friction; groups are solved one after the other. The
+/// speculative margin of a pair is their relative velocity times the step (plus their turns).
 ///  - Body vs ground plane: the body's sphere-mesh spheres. The solid is the union of the convex
 ///    hulls of its corner spheres, so its support point along -n is at a corner sphere: testing
 ///    every corner sphere is exact and gives the whole manifold of a resting face.
