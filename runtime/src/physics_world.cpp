@@ -1289,8 +1289,8 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
     // of those in contact, each 1/k of its own for k of them (mass splitting, Tonge et al. 2012):
     // one after the other, the first contact of a resting face lifts the body off the others, so
     // it alone carries the load and the friction, and the body turns freely about it (a star on
-    // the ground kept spinning at 0.01 rad/s, and a pile crept at about 1 cm/s, more with more
-    // friction). With one contact the result is the sequential one.
+    // the ground kept spinning at 0.01 rad/s for good). With one contact the result is the
+    // sequential one.
     // The depth of contact c at the bodies' pose now, with its normal and points on a and b.
     auto depth = [&](RigidContact& c, glm::vec3& n, glm::vec3& p1, glm::vec3& p2) {
       const bool deforming = c.collider != kGround;
