@@ -95,7 +95,7 @@ void collapseMeasured(const Target& target, Model& model, const SearchOptions& o
     const size_t count = model.spheres.size();
     const bool inverse = options.maxHausdorff > 0.0;
     if (!inverse && count <= std::max<size_t>(1, options.targetSpheres)) break;
-    if (count <= 1) break;
+    if (count == 0) break;
     const Measured s = measureModel(target, model, target.seed + 31 * (++step));
     if (inverse) {
       // The error grows as spheres go, but not strictly (each step refits): once under the
@@ -111,6 +111,7 @@ void collapseMeasured(const Target& target, Model& model, const SearchOptions& o
         overInARow = 0;
       }
     }
+    if (count <= 1) break;  // the inverse mode keeps the one-sphere model too
     // With a budget that ran out, the steps get cheaper (midpoint merges, no refit); off by
     // default, since a wall-clock test would make the result depend on the machine's load.
     const bool rushed = options.timeBudgetMs > 0.0 && msSince(t0) > options.timeBudgetMs;

@@ -180,8 +180,8 @@ int run(const std::vector<std::string>& argv) {
     std::printf("           check %.2f%% / %.2f%% (SQEM alone %.2f%% / %.2f%%)\n", o.abPercent,
                 o.baPercent, o.sqemAbPercent, o.sqemBaPercent);
     if (inverse && o.boundMet)
-      std::printf("bound      under %g%%: %zu spheres\n", optimizeSettings.maxHausdorffPercent,
-                  r.counts.spheres);
+      std::printf("bound      under %g%%: %zu sphere%s\n", optimizeSettings.maxHausdorffPercent,
+                  r.counts.spheres, r.counts.spheres == 1 ? "" : "s");
   }
   std::printf("wrote      %s\n", output->c_str());
   if (parsed.has("--assess")) {
