@@ -180,6 +180,30 @@ TEST(RigidBody, FrictionBrakesAStarSpinningOnTheGround) {
   EXPECT_LT(glm::length(glm::vec2(w.body(b).position.x, w.body(b).position.z)), 0.05f);
 }
 
+// Two balls falling together, 3 cm apart, one above the other, from 2 m: the lower one stops on
+// the ground within a step while the upper one still moves at about 6.3 m/s (10 cm a step). The
+// pair's speculative margin must cover that although their relative velocity is zero. From
+// eight heights, so that the lower one lands early in a step in some of them. Oracle: the exact
+// distance of the two (balls) after every step never goes below -5 mm, half of what the upper
+// one travels in a substep (the sum of the two speeds as the margin gives 3.3 mm at worst; the
+// relative velocity alone gave 16-41 mm).
+TEST(RigidBody, BodiesFallingTogetherDoNotSinkIntoEachOtherWhenOneStops) {
+  for (int k = 0; k < 8; ++k) {
+    sm::PhysicsWorld w;
+    const float y = 2.0f + 0.0125f * float(k);
+    const sm::RigidBodyId lower = drop(w, sphere(0.1f), {0, y, 0});
+    const sm::RigidBodyId upper = drop(w, sphere(0.1f), {0, y + 0.23f, 0});
+    float deepest = 0.0f;
+    for (int i = 0; i < 120; ++i) {
+      w.step();
+      const float gap = glm::length(w.body(upper).position - w.body(lower).position) - 0.2f;
+      deepest = std::min(deepest, gap);
+    }
+    EXPECT_GT(deepest, -0.005f) << "from " << y << " m";
+    EXPECT_NEAR(w.body(upper).position.y, 0.3f, 0.005f) << "from " << y << " m";
+  }
+}
+
 TEST(RigidBody, StackOfSlabsSettlesAndSleeps) {
   sm::PhysicsWorld w;
   auto s = slab(0.6f, 0.6f, 0.05f);

@@ -151,8 +151,9 @@ void collapseMeasured(const Target& target, Model& model, const SearchOptions& o
     // the best-ranked ones with midpoint merges: the step count then grows with the log of the
     // sphere count instead of linearly.
     const size_t goal = inverse ? 1 : std::max<size_t>(1, options.targetSpheres);
-    // The inverse mode keeps every count below 32 for its snapshots, and halves the steps above
-    // (the foot's collapse from 64 took 7.5 s in steps of count / 12).
+    // The inverse mode keeps every count below 24 for its snapshots and every other one up to 32,
+    // and takes steps of count / 6 above (the foot's collapse from 64 took 7.5 s in steps of
+    // count / 12).
     const size_t perStep = inverse && count > 32 ? 6 : 12;
     const size_t batch = std::max<size_t>(1, std::min((count - goal) / 4, count / perStep));
     Model next = s.model;

@@ -110,7 +110,7 @@ namespace {
 struct Checked {
   SphereMesh mesh;
   AssessmentResult q;
-  bool measured = false;  // false: nothing checked yet
+  size_t moves = 0;  // topology moves that made it
 };
 
 Checked check(const TriangleMesh& mesh, const detail::Target& target, const detail::Model& model,
@@ -122,7 +122,6 @@ Checked check(const TriangleMesh& mesh, const detail::Target& target, const deta
       std::max(c.q.sphereMeshToMesh.maxPercent,
                float(100.0 * detail::partwiseMaxDistance(target, model, 16, settings.seed + 5) /
                      target.diagonal));
-  c.measured = true;
   return c;
 }
 
@@ -136,8 +135,10 @@ Checked polish(const TriangleMesh& mesh, detail::Target target, detail::Target c
                detail::Model m, const OptimizeSettings& settings, Clock::time_point t0,
                size_t* moves) {
   Checked best = check(mesh, target, m, settings);
+  size_t stageMoves = 0;
   auto consider = [&](const detail::Model& model) {
     Checked c = check(mesh, target, model, settings);
+    c.moves = stageMoves;
     if (worst(c.q) < worst(best.q)) best = std::move(c);
   };
   // The collapse's sparse samples miss spots that a dense measure finds; add the worst of
@@ -148,7 +149,7 @@ Checked polish(const TriangleMesh& mesh, detail::Target target, detail::Target c
   detail::TopologyOptions to;
   if (settings.timeBudgetMs > 0.0)
     to.timeBudgetMs = std::max(1.0, settings.timeBudgetMs * 0.85 - msSince(t0));
-  *moves = size_t(detail::refineTopology(coarse, m, to));
+  stageMoves = *moves = size_t(detail::refineTopology(coarse, m, to));
   trace("topology search", t0, &target, &m, &mesh);
   consider(m);
   const detail::Model searched = m;
@@ -215,10 +216,11 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
     trace("measured collapse", t0);
     // The chosen result: the fewest spheres that pass the check (3% under the bound: its 20000
     // samples can miss a slightly worse spot that a denser assessment finds); else the best seen.
-    Checked chosen;
+    // The start on the same check as every candidate (its sphere-mesh -> mesh side raised to
+    // the partwise maximum).
+    Checked chosen = check(mesh, target, detail::toModel(result.build.mesh), settings);
     chosen.mesh = result.build.mesh;
-    chosen.q = start;
-    bool met = worst(start) <= 0.97 * bound;
+    bool met = worst(chosen.q) <= 0.97 * bound;
     rep.keptSqem = true;
     auto offer = [&](Checked c) {
       const bool passes = worst(c.q) <= 0.97 * bound;
@@ -264,13 +266,13 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
         std::fprintf(stderr, "optimize: polished %zu spheres: sampled %.2f%% -> check %.2f%%\n",
                      snapshots[pick].model.spheres.size(), snapshots[pick].error * diagonalPercent,
                      worst(c.q));
-      if (passes) rep.connectivityMoves = moves;
       offer(std::move(c));
       return std::pair<double, size_t>(passes ? 0.0 : ratio, snapshots[pick].model.spheres.size());
     };
     const auto [ratio, failedAt] = polishWithin(kPolishReach, 0);
     if (ratio > 0.0) polishWithin(0.9 / ratio, failedAt);
     rep.boundMet = met;
+    rep.connectivityMoves = chosen.moves;
     rep.collapses = rep.startSpheres - chosen.mesh.spheres.size();
     rep.abPercent = chosen.q.meshToSphereMesh.maxPercent;
     rep.baPercent = chosen.q.sphereMeshToMesh.maxPercent;

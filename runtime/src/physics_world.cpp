@@ -581,13 +581,15 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     }
     boxes[i] = expand(b.worldBounds(), travel[i] + 0.5f * settings_.contactMargin);
   }
-  // The speculative margin of a pair: how far the two can close in this step at their current
-  // velocities, which is their relative velocity's (gravity, the same for both, cancels), plus
-  // each one's turn at its bounding radius. Bodies falling side by side keep the bare margin;
-  // at most travel[i] + travel[j], so the boxes above still hold every pair.
+  // The speculative margin of a pair: how far the two can close in this step, their relative
+  // velocity's worth at their current velocities (gravity, the same for both, cancels), or
+  // either one's own speed when the other stops within the step (on the ground, say: a ball
+  // falling 3 cm behind another sank 4 cm into it on the bare margin), plus each one's turn at
+  // its bounding radius. At most travel[i] + travel[j], so the boxes above hold every pair.
   auto pairMargin = [&](uint32_t i, uint32_t j) {
-    return settings_.contactMargin + glm::length(velocity[i] - velocity[j]) * dt + spin[i] +
-           spin[j];
+    const float closing = std::max({glm::length(velocity[i] - velocity[j]),
+                                    glm::length(velocity[i]), glm::length(velocity[j])});
+    return settings_.contactMargin + closing * dt + spin[i] + spin[j];
   };
   // A moving deforming collider wakes the sleeping bodies it may reach in this step (before the
   // broad phase, so that their pairs with other sleeping bodies are found too).
@@ -999,8 +1001,8 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       // leave dips between them at its surface that a collider part thinner than their spacing
       // slides into (a rod crossed a 10 cm slab). Each primitive pair within the margin gives
       // its contacts (pair_query.h), as a body surface point (a sample of radius 0) against
-      // the collider's surface plane there; where they repeat a sample's contact, the second
-      // finds it already resolved.
+      // the collider's surface plane there; where they repeat a sample's contact, the two share
+      // the group's split correction and the sequential pass after it finds the rest resolved.
       colliderContacts_.clear();
       const ShapeInstance placed{b.shape.get(),
                                  {b.orientation, b.shapeToWorld(glm::vec3(0.0f)), 1.0f}};
