@@ -261,7 +261,8 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
       size_t moves = 0;
       Checked c = polish(mesh, target, coarse, snapshots[pick].model, settings, t0, &moves);
       const bool passes = worst(c.q) <= 0.97 * bound;
-      const double ratio = worst(c.q) / (snapshots[pick].error * diagonalPercent);
+      const double collapsed = snapshots[pick].error * diagonalPercent;
+      const double ratio = collapsed > 0.0 ? worst(c.q) / collapsed : 1.0;
       if (std::getenv("SPHEREMESH_OPTIMIZE_TRACE"))
         std::fprintf(stderr, "optimize: polished %zu spheres: sampled %.2f%% -> check %.2f%%\n",
                      snapshots[pick].model.spheres.size(), snapshots[pick].error * diagonalPercent,
