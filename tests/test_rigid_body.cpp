@@ -180,6 +180,29 @@ TEST(RigidBody, FrictionBrakesAStarSpinningOnTheGround) {
   EXPECT_LT(glm::length(glm::vec2(w.body(b).position.x, w.body(b).position.z)), 0.05f);
 }
 
+// Three stars dropped on one another: the second comes to rest across the first (0.2 m up) and
+// stays there. Oracle: a resting stack does not move; between 2 s and 10 s its height changes by
+// under 3 mm. With the contacts of a pair solved one after the other, one contact at a time
+// carried it and it turned about that one: it crept down and slid off after 6 s (77 mm lower).
+TEST(RigidBody, StarRestingAcrossAnotherStaysPut) {
+  sm::PhysicsWorld w;
+  std::vector<sm::RigidBodyId> ids;
+  for (int i = 0; i < 3; ++i) {
+    sm::RigidBodyDef d;
+    d.shape = star();
+    d.position = {0.05f * float(i), 0.15f + 0.25f * float(i), 0.03f * float(i)};
+    d.orientation = glm::angleAxis(0.9f * float(i), glm::normalize(glm::vec3(0.3f, 1.0f, 0.2f)));
+    d.density = 500.0f;
+    d.allowSleep = false;
+    ids.push_back(w.createBody(d));
+  }
+  for (int i = 0; i < 120; ++i) w.step();
+  const float settled = w.body(ids[1]).position.y;
+  EXPECT_GT(settled, 0.18f);  // across the first star, not on the ground
+  for (int i = 0; i < 480; ++i) w.step();
+  EXPECT_NEAR(w.body(ids[1]).position.y, settled, 0.003f);
+}
+
 // Two balls falling together, 3 cm apart, one above the other, from 2 m: the lower one stops on
 // the ground within a step while the upper one still moves at about 6.3 m/s (10 cm a step). The
 // pair's speculative margin must cover that although their relative velocity is zero. From
