@@ -112,13 +112,20 @@ TEST(Optimize, DeterministicForASeed) {
   }
 }
 
+// The inverse mode's settings for the capsule of the tests below, under @p percent: a capsule
+// needs few samples, which keeps the 64-sphere start quick.
+OptimizeSettings capsuleInverse(double percent) {
+  OptimizeSettings s;
+  s.maxHausdorffPercent = percent;
+  s.meshSamples = 1000;
+  s.boundarySamples = 800;
+  return s;
+}
+
 // The inverse mode: the capsule under 1% needs one segment.
 TEST(Optimize, InverseModeFindsTheFewestSpheres) {
   const TriangleMesh mesh = makeCapsule(0.5f, 1.5f, 16, 4, 6);
-  OptimizeSettings s;
-  s.maxHausdorffPercent = 1.0;
-  s.meshSamples = 1000;  // a capsule needs few samples; keeps the 64-sphere start quick
-  s.boundarySamples = 800;
+  const OptimizeSettings s = capsuleInverse(1.0);
   const OptimizeResult r = buildOptimized(mesh, {}, s);
   EXPECT_EQ(r.build.mesh.spheres.size(), 2u);
   EXPECT_LT(worst(measure(mesh, r.build.mesh, s.checkSamples, s.seed)), 1.0f);
@@ -130,10 +137,7 @@ TEST(Optimize, InverseModeFindsTheFewestSpheres) {
 // better than the 64-sphere SQEM start.
 TEST(Optimize, InverseModeReportsAnUnreachableBound) {
   const TriangleMesh mesh = makeCapsule(0.5f, 1.5f, 16, 4, 6);
-  OptimizeSettings s;
-  s.maxHausdorffPercent = 0.01;
-  s.meshSamples = 1000;
-  s.boundarySamples = 800;
+  const OptimizeSettings s = capsuleInverse(0.01);
   const OptimizeResult r = buildOptimized(mesh, {}, s);
   EXPECT_FALSE(r.optimize.boundMet);
   const float got = worst(measure(mesh, r.build.mesh, s.checkSamples, s.seed));

@@ -25,10 +25,15 @@ double msSince(Clock::time_point t0) {
 }
 
 // SPHEREMESH_OPTIMIZE_TRACE=1 prints phase timings to stderr (for tuning); =2 also measures
-// each phase's result (sampled inside, and with the check measure).
+// each phase's result (sampled inside, and with the check measure). Null when unset.
+const char* traceLevel() {
+  static const char* env = std::getenv("SPHEREMESH_OPTIMIZE_TRACE");
+  return env;
+}
+
 void trace(const char* what, Clock::time_point t0, const detail::Target* target = nullptr,
            const detail::Model* model = nullptr, const TriangleMesh* mesh = nullptr) {
-  static const char* env = std::getenv("SPHEREMESH_OPTIMIZE_TRACE");
+  const char* env = traceLevel();
   if (!env) return;
   std::fprintf(stderr, "optimize: %-24s %9.1f ms", what, msSince(t0));
   if (env[0] == '2' && target && model && mesh) {
@@ -113,15 +118,23 @@ struct Checked {
   size_t moves = 0;  // topology moves that made it
 };
 
+// @p measured (measure() of @p model) with its sphere-mesh -> mesh side raised to the partwise
+// maximum.
+AssessmentResult withPartwise(AssessmentResult measured, const detail::Target& target,
+                              const detail::Model& model, const OptimizeSettings& settings) {
+  measured.sphereMeshToMesh.maxPercent =
+      std::max(measured.sphereMeshToMesh.maxPercent,
+               float(100.0 * detail::partwiseMaxDistance(target, model, 16, settings.seed + 5) /
+                     target.diagonal));
+  return measured;
+}
+
 Checked check(const TriangleMesh& mesh, const detail::Target& target, const detail::Model& model,
               const OptimizeSettings& settings) {
   Checked c;
   c.mesh = detail::toSphereMesh(model);
-  c.q = measure(mesh, c.mesh, settings.checkSamples, settings.seed);
-  c.q.sphereMeshToMesh.maxPercent =
-      std::max(c.q.sphereMeshToMesh.maxPercent,
-               float(100.0 * detail::partwiseMaxDistance(target, model, 16, settings.seed + 5) /
-                     target.diagonal));
+  c.q = withPartwise(measure(mesh, c.mesh, settings.checkSamples, settings.seed), target, model,
+                     settings);
   return c;
 }
 
@@ -210,39 +223,40 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
     rep.sqemAbPercent = start.meshToSphereMesh.maxPercent;
     rep.sqemBaPercent = start.sphereMeshToMesh.maxPercent;
     detail::Model m = detail::toModel(result.build.mesh);
+    // The chosen result: the fewest spheres that pass the check (3% under the bound: its 20000
+    // samples can miss a slightly worse spot that a denser assessment finds); else the best seen.
+    // It starts as the SQEM start, on the same check as every candidate.
+    Checked chosen;
+    chosen.mesh = result.build.mesh;
+    chosen.q = withPartwise(start, target, m, settings);
+    auto passes = [&](const AssessmentResult& q) { return worst(q) <= 0.97 * bound; };
+    bool met = passes(chosen.q);
     so.maxHausdorff = kCollapseReach * bound / 100.0 * target.diagonal;
     std::vector<detail::Snapshot> snapshots;  // largest first
     detail::collapseMeasured(target, m, so, &snapshots);
     trace("measured collapse", t0);
-    // The chosen result: the fewest spheres that pass the check (3% under the bound: its 20000
-    // samples can miss a slightly worse spot that a denser assessment finds); else the best seen.
-    // The start on the same check as every candidate (its sphere-mesh -> mesh side raised to
-    // the partwise maximum).
-    Checked chosen = check(mesh, target, detail::toModel(result.build.mesh), settings);
-    chosen.mesh = result.build.mesh;
-    bool met = worst(chosen.q) <= 0.97 * bound;
     rep.keptSqem = true;
     auto offer = [&](Checked c) {
-      const bool passes = worst(c.q) <= 0.97 * bound;
-      const bool better = passes ? !met || c.mesh.spheres.size() < chosen.mesh.spheres.size() ||
-                                       (c.mesh.spheres.size() == chosen.mesh.spheres.size() &&
-                                        worst(c.q) < worst(chosen.q))
-                                 : !met && worst(c.q) < worst(chosen.q);
+      const bool pass = passes(c.q);
+      const bool better = pass ? !met || c.mesh.spheres.size() < chosen.mesh.spheres.size() ||
+                                     (c.mesh.spheres.size() == chosen.mesh.spheres.size() &&
+                                      worst(c.q) < worst(chosen.q))
+                               : !met && worst(c.q) < worst(chosen.q);
       if (better) chosen = std::move(c), rep.keptSqem = false;
-      met = met || passes;
+      met = met || pass;
     };
     const double diagonalPercent = 100.0 / target.diagonal;
     // The fallback: the smallest collapsed model under the bound that the check confirms.
     for (size_t k = snapshots.size(); k-- > 0;) {
       if (snapshots[k].error * diagonalPercent > bound) continue;
       Checked c = check(mesh, target, snapshots[k].model, settings);
-      const bool passes = worst(c.q) <= 0.97 * bound;
-      if (std::getenv("SPHEREMESH_OPTIMIZE_TRACE"))
+      const bool pass = passes(c.q);
+      if (traceLevel())
         std::fprintf(stderr, "optimize: collapsed %zu spheres: sampled %.2f%%, check %.2f%%\n",
                      snapshots[k].model.spheres.size(), snapshots[k].error * diagonalPercent,
                      worst(c.q));
       offer(std::move(c));
-      if (passes) break;
+      if (pass) break;
     }
     // Polishes the smallest count above @p above whose collapsed model is within @p reach of
     // the bound, or failing that the one of lowest error, below the fewest spheres that passed;
@@ -260,15 +274,15 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
       if (pick == SIZE_MAX) return std::pair<double, size_t>(0.0, 0);
       size_t moves = 0;
       Checked c = polish(mesh, target, coarse, snapshots[pick].model, settings, t0, &moves);
-      const bool passes = worst(c.q) <= 0.97 * bound;
+      const bool pass = passes(c.q);
+      const size_t count = snapshots[pick].model.spheres.size();
       const double collapsed = snapshots[pick].error * diagonalPercent;
       const double ratio = collapsed > 0.0 ? worst(c.q) / collapsed : 1.0;
-      if (std::getenv("SPHEREMESH_OPTIMIZE_TRACE"))
+      if (traceLevel())
         std::fprintf(stderr, "optimize: polished %zu spheres: sampled %.2f%% -> check %.2f%%\n",
-                     snapshots[pick].model.spheres.size(), snapshots[pick].error * diagonalPercent,
-                     worst(c.q));
+                     count, collapsed, worst(c.q));
       offer(std::move(c));
-      return std::pair<double, size_t>(passes ? 0.0 : ratio, snapshots[pick].model.spheres.size());
+      return std::pair<double, size_t>(pass ? 0.0 : ratio, count);
     };
     const auto [ratio, failedAt] = polishWithin(kPolishReach, 0);
     if (ratio > 0.0) polishWithin(0.9 / ratio, failedAt);

@@ -191,33 +191,50 @@ int elementMoves(const Target& target, Model& model, const TopologyOptions& opti
   return accepted;
 }
 
-// Principal axis (largest eigenvector) of the covariance of @p pts, by power iteration.
-dvec3 principalAxis(const std::vector<dvec3>& pts, dvec3* mean, double* spread) {
-  dvec3 m(0.0);
-  for (const dvec3& p : pts) m += p;
-  m /= double(pts.size());
+// The mean of @p pts and their scatter matrix, each term divided by @p divisor (1: the sum).
+struct Scatter {
+  dvec3 mean{0.0};
   double c[3][3] = {};
+};
+Scatter scatterOf(const std::vector<dvec3>& pts, double divisor) {
+  Scatter s;
+  for (const dvec3& p : pts) s.mean += p;
+  s.mean /= double(pts.size());
   for (const dvec3& p : pts) {
-    const dvec3 d = p - m;
+    const dvec3 d = p - s.mean;
     for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) c[a][b] += d[a] * d[b];
+      for (int b = 0; b < 3; ++b) s.c[a][b] += d[a] * d[b] / divisor;
   }
-  // Start from the coordinate axis of largest variance so the iteration cannot start orthogonal.
+  return s;
+}
+
+// The largest eigenpair of the symmetric @p c by @p iterations of power iteration, from @p start
+// with its component on c's axis of largest variance set to 1 (so that it cannot start
+// orthogonal to the answer).
+dvec3 dominantEigenvector(const double (&c)[3][3], dvec3 start, int iterations, double* lambda) {
   int big = 0;
   for (int a = 1; a < 3; ++a)
     if (c[a][a] > c[big][big]) big = a;
-  dvec3 v(0.0);
+  dvec3 v = start;
   v[big] = 1.0;
-  double lambda = 0.0;
-  for (int it = 0; it < 50; ++it) {
+  *lambda = 0.0;
+  for (int it = 0; it < iterations; ++it) {
     dvec3 w(0.0);
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) w[a] += c[a][b] * v[b];
-    lambda = glm::length(w);
-    if (!(lambda > 0.0)) break;
-    v = w / lambda;
+    *lambda = glm::length(w);
+    if (!(*lambda > 0.0)) break;
+    v = w / *lambda;
   }
-  *mean = m;
+  return v;
+}
+
+// Principal axis (largest eigenvector) of the covariance of @p pts, by power iteration.
+dvec3 principalAxis(const std::vector<dvec3>& pts, dvec3* mean, double* spread) {
+  const Scatter s = scatterOf(pts, 1.0);
+  double lambda = 0.0;
+  const dvec3 v = dominantEigenvector(s.c, dvec3(0.0), 50, &lambda);
+  *mean = s.mean;
   *spread = std::sqrt(std::max(0.0, lambda / double(pts.size())));
   return v;
 }
@@ -278,38 +295,13 @@ std::vector<dvec3> ownedPoints(const Target& target, const Measured& s, uint32_t
 Model plateSphere(const Target& target, const Measured& s, uint32_t v) {
   const std::vector<dvec3> owned = ownedPoints(target, s, v);
   if (owned.size() < 6) return {};
-  dvec3 mean(0.0);
-  for (const dvec3& p : owned) mean += p;
-  mean /= double(owned.size());
-  double c[3][3] = {};
-  for (const dvec3& p : owned) {
-    const dvec3 d = p - mean;
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) c[a][b] += d[a] * d[b] / double(owned.size());
-  }
-  // The two largest eigenpairs by power iteration, the second after deflating the first.
-  auto power = [&](double* lambda) {
-    int big = 0;
-    for (int a = 1; a < 3; ++a)
-      if (c[a][a] > c[big][big]) big = a;
-    dvec3 x(0.3, 0.2, 0.1);
-    x[big] = 1.0;
-    *lambda = 0.0;
-    for (int it = 0; it < 60; ++it) {
-      dvec3 y(0.0);
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) y[a] += c[a][b] * x[b];
-      *lambda = glm::length(y);
-      if (!(*lambda > 0.0)) break;
-      x = y / *lambda;
-    }
-    return x;
-  };
+  // The two largest eigenpairs of the covariance, the second after deflating the first.
+  Scatter cov = scatterOf(owned, double(owned.size()));
   double l1 = 0.0, l2 = 0.0;
-  const dvec3 a1 = power(&l1);
+  const dvec3 a1 = dominantEigenvector(cov.c, dvec3(0.3, 0.2, 0.1), 60, &l1);
   for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) c[a][b] -= l1 * a1[a] * a1[b];
-  dvec3 a2 = power(&l2);
+    for (int b = 0; b < 3; ++b) cov.c[a][b] -= l1 * a1[a] * a1[b];
+  dvec3 a2 = dominantEigenvector(cov.c, dvec3(0.3, 0.2, 0.1), 60, &l2);
   a2 = a2 - glm::dot(a2, a1) * a1;
   if (!(glm::length(a2) > 1e-9)) return {};
   a2 = glm::normalize(a2);
