@@ -570,14 +570,15 @@ void PhysicsWorld::detectBodyContacts(float dt) {
   for (RigidBody& b : bodies_) b.sweptDistance = b.sweptAngle = 0.0f;
   // Broad phase: sort and sweep over boxes grown by each body's travel in this step.
   std::vector<Aabb> boxes(n);
-  std::vector<float> travel(n, 0.0f), spin(n, 0.0f);
+  std::vector<float> travel(n, 0.0f), spin(n, 0.0f), speed(n, 0.0f);
   std::vector<glm::vec3> velocity(n, glm::vec3(0.0f));
   for (size_t i = 0; i < n; ++i) {
     const RigidBody& b = bodies_[i];
     if (b.type != RigidBodyType::Static && b.awake) {
       velocity[i] = b.linearVelocity;
+      speed[i] = glm::length(b.linearVelocity);
       spin[i] = glm::length(b.angularVelocity) * b.boundingRadius * dt;
-      travel[i] = glm::length(b.linearVelocity) * dt + spin[i];
+      travel[i] = speed[i] * dt + spin[i];
     }
     boxes[i] = expand(b.worldBounds(), travel[i] + 0.5f * settings_.contactMargin);
   }
@@ -587,8 +588,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
   // falling 3 cm behind another sank 4 cm into it on the bare margin), plus each one's turn at
   // its bounding radius. At most travel[i] + travel[j], so the boxes above hold every pair.
   auto pairMargin = [&](uint32_t i, uint32_t j) {
-    const float closing = std::max({glm::length(velocity[i] - velocity[j]),
-                                    glm::length(velocity[i]), glm::length(velocity[j])});
+    const float closing = std::max({glm::length(velocity[i] - velocity[j]), speed[i], speed[j]});
     return settings_.contactMargin + closing * dt + spin[i] + spin[j];
   };
   // A moving deforming collider wakes the sleeping bodies it may reach in this step (before the
@@ -1263,11 +1263,7 @@ void PhysicsWorld::refreshInverseInertia() {
 
 void PhysicsWorld::solveBodyContacts(float h, float remaining) {
   const glm::mat3 zeroInertia(0.0f);
-  struct Active {
-    uint32_t contact;
-    float depth;
-  };
-  std::vector<Active> active;  // the contacts of a group in contact, at its starting pose
+  std::vector<ActiveContact>& active = activeContacts_;
   const glm::vec3 gn = settings_.groundNormal;
   for (ContactGroup& g : contactGroups_) {
     g.solved = false;
@@ -1379,8 +1375,6 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
         applyPositionImpulse(a, nA, lambda);
         if (b) applyPositionImpulse(*b, nB, -lambda);
         c.lambda += lambda;
-        c.touched = true;
-        g.solved = true;
       }
     }
     for (const auto [ci, d] : active) {

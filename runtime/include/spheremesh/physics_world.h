@@ -16,7 +16,8 @@
 /// contact are first corrected together at the group's starting pose, each by its share (mass
 /// splitting, Tonge et al. 2012), then what is left one after the other, so that every corner of
 /// a resting face carries load and friction; groups are solved one after the other. The
-/// speculative margin of a pair is their relative velocity times the step (plus their turns).
+/// speculative margin of a pair is the larger of their relative speed and either one's own
+/// speed, times the step (plus their turns).
 ///  - Body vs ground plane: the body's sphere-mesh spheres. The solid is the union of the convex
 ///    hulls of its corner spheres, so its support point along -n is at a corner sphere: testing
 ///    every corner sphere is exact and gives the whole manifold of a resting face.
@@ -231,6 +232,11 @@ class PhysicsWorld {
   std::vector<std::vector<uint32_t>> bodyCandidates_, colliderCandidates_;
   std::vector<glm::mat3> inverseInertia_;  // per body, world frame, this substep
   std::vector<Contact> colliderContacts_;  // scratch: a body against a deforming collider's shape
+  struct ActiveContact {
+    uint32_t contact;  // into bodyContacts_
+    float depth;       // at its group's starting pose
+  };
+  std::vector<ActiveContact> activeContacts_;  // scratch: one group's contacts in contact
   std::vector<glm::uvec4> inertiaKey_;  // per body, the orientation's bits (0: immovable) it is for
   std::map<std::tuple<const Shape*, float, int>,
            std::pair<std::shared_ptr<const Shape>, MassProperties>>
