@@ -420,6 +420,60 @@ TEST(RaycastShape, OneElementShapeMatchesItsPrimitiveOnGrazingRays) {
   EXPECT_GT(grazes, 2000);
 }
 
+// A shape's first hit on a wedge solves the three edge cones four-wide (raycast.cpp,
+// coneEntries); a single primitive's cast solves them one by one. Both must agree bit for bit, the
+// reported piece (hence the normal) included, on the wedges builders make: slender (two corners
+// close, or all three nearly collinear), strongly tapered, and ordinary, with rays aimed at
+// points near the edges and corners from outside (the path where no tangent triangle is crossed),
+// and at random points. The four-wide path is checked to have run by counting rays whose hit is
+// on an edge cone or corner sphere rather than a tangent triangle.
+TEST(RaycastShape, FourWideEdgeConesMatchTheScalarConeTestBitForBit) {
+  std::mt19937 rng(57);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), w(0.0f, 1.0f);
+  int onCones = 0, hits = 0, wedges = 0;
+  for (int e = 0; e < 600; ++e) {
+    Sphere s[3];
+    for (Sphere& x : s) x = {{u(rng), u(rng), u(rng)}, 0.02f + 0.5f * w(rng) * w(rng)};
+    if (e % 3 == 1) s[1].center = s[0].center + 0.1f * glm::vec3(u(rng), u(rng), u(rng));
+    if (e % 3 == 2)
+      s[2].center = 0.5f * (s[0].center + s[1].center) + 0.03f * glm::vec3(u(rng), u(rng), u(rng));
+    SphereMesh m;
+    m.spheres = {s[0], s[1], s[2]};
+    m.triangles = {{0, 1, 2}};
+    const Shape shape(m);
+    if (shape.primitives().size() != 1) continue;
+    const Primitive& prim = shape.primitives()[0];
+    if (prim.kind != PrimitiveKind::Wedge || !shape.wedgeRays()[0].used) continue;
+    ++wedges;
+    for (int k = 0; k < 100; ++k) {
+      // A target on an edge's axis or at a corner, pushed outward a little, or anywhere nearby.
+      const int a = k % 3, b = (a + 1) % 3;
+      const float f = w(rng);
+      glm::vec3 target = k % 4 == 3 ? glm::vec3(u(rng), u(rng), u(rng))
+                                    : (1.0f - f) * s[a].center + f * s[b].center +
+                                          0.6f * glm::vec3(u(rng), u(rng), u(rng));
+      glm::vec3 dir = glm::vec3(u(rng), u(rng), u(rng));
+      if (glm::length(dir) < 1e-2f) continue;
+      dir = glm::normalize(dir);
+      const Ray ray{target - 4.0f * dir, dir, 8.0f};
+      auto want = raycast(prim, ray);
+      auto got = raycast(shape, ray);
+      ASSERT_EQ(bool(got), bool(want)) << e << " " << k;
+      if (!want) continue;
+      ++hits;
+      EXPECT_EQ(got->distance, want->distance) << e << " " << k;
+      EXPECT_EQ(got->normal, want->normal) << e << " " << k;
+      EXPECT_EQ(got->exit, want->exit) << e << " " << k;
+      if (glm::dot(want->normal, prim.nPlus) < 0.9999f &&
+          glm::dot(want->normal, prim.nMinus) < 0.9999f)
+        ++onCones;
+    }
+  }
+  EXPECT_GT(wedges, 250);
+  EXPECT_GT(hits, 7000);
+  EXPECT_GT(onCones, hits / 3);
+}
+
 // The eight-wide BVH walk (SIMD) and the binary one find the same answers bit for bit: first hit
 // (distance, primitive, normal, exit), any hit and all hits. Shapes from 1 to about 300
 // primitives; rays from outside, from inside, grazing a primitive's bounding sphere and from far

@@ -158,6 +158,104 @@ inline void coneCrossings(const RoundConeData& k, uint8_t i, glm::vec3 o, glm::v
   }
 }
 
+#if defined(__SSE2__)
+// Three-operand dot products, four lanes at once.
+inline __m128 dot4(__m128 x0, __m128 y0, __m128 z0, __m128 x1, __m128 y1, __m128 z1) {
+  return _mm_add_ps(_mm_add_ps(_mm_mul_ps(x0, x1), _mm_mul_ps(y0, y1)), _mm_mul_ps(z0, z1));
+}
+// Where @p keep, @p t; else infinity.
+inline __m128 orInf(__m128 keep, __m128 t) {
+  return _mm_or_ps(_mm_and_ps(keep, t), _mm_andnot_ps(keep, _mm_set1_ps(kInf)));
+}
+#endif
+
+// The earliest of the crossings that coneCrossings() finds for a wedge's three edge cones, with
+// its piece in @p x (x.lo and x.loPiece only), all three cones four-wide (see WedgeRay): the
+// same operations per lane, the same crossings kept and the same tie rule (the first added
+// wins), so the same value bit for bit. A first hit from outside that crosses no tangent triangle
+// enters through the edge cones, and solving them one by one was most of a ray's cost on
+// builder-made proxies, whose slender wedges are mostly edge cone (benchmarks/collision.md).
+inline void coneEntries(const Primitive& prim, const WedgeRay& w, glm::vec3 o, glm::vec3 d,
+                        Crossings& x) {
+#if defined(__SSE2__)
+  const __m128 ox = _mm_set1_ps(o.x), oy = _mm_set1_ps(o.y), oz = _mm_set1_ps(o.z);
+  const __m128 dx = _mm_set1_ps(d.x), dy = _mm_set1_ps(d.y), dz = _mm_set1_ps(d.z);
+  const __m128 ax = _mm_load_ps(w.ax), ay = _mm_load_ps(w.ay), az = _mm_load_ps(w.az);
+  const __m128 qx = _mm_sub_ps(ox, _mm_load_ps(w.cx)), qy = _mm_sub_ps(oy, _mm_load_ps(w.cy)),
+               qz = _mm_sub_ps(oz, _mm_load_ps(w.cz));
+  const __m128 x0 = dot4(qx, qy, qz, ax, ay, az), da = dot4(dx, dy, dz, ax, ay, az);
+  const __m128 r0 = _mm_load_ps(w.r0), sl = _mm_load_ps(w.s), eps = _mm_load_ps(w.eps);
+  // Lateral cone: radial parts of the origin and the direction, then A t^2 + 2 B t + C.
+  const __m128 px = _mm_sub_ps(qx, _mm_mul_ps(x0, ax)), py = _mm_sub_ps(qy, _mm_mul_ps(x0, ay)),
+               pz = _mm_sub_ps(qz, _mm_mul_ps(x0, az));
+  const __m128 ex = _mm_sub_ps(dx, _mm_mul_ps(da, ax)), ey = _mm_sub_ps(dy, _mm_mul_ps(da, ay)),
+               ez = _mm_sub_ps(dz, _mm_mul_ps(da, az));
+  const __m128 c2 = _mm_load_ps(w.c2);
+  const __m128 g = _mm_add_ps(r0, _mm_mul_ps(sl, x0));
+  const __m128 A = _mm_sub_ps(_mm_mul_ps(c2, dot4(ex, ey, ez, ex, ey, ez)),
+                              _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(sl, sl), da), da));
+  const __m128 B =
+      _mm_sub_ps(_mm_mul_ps(c2, dot4(px, py, pz, ex, ey, ez)), _mm_mul_ps(_mm_mul_ps(sl, da), g));
+  const __m128 C = _mm_sub_ps(_mm_mul_ps(c2, dot4(px, py, pz, px, py, pz)), _mm_mul_ps(g, g));
+  const __m128 disc = _mm_sub_ps(_mm_mul_ps(B, B), _mm_mul_ps(A, C));
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+  const __m128 sign = _mm_castsi128_ps(_mm_set1_epi32(int(0x80000000u)));
+  const __m128 real = _mm_cmpge_ps(disc, zero);
+  const __m128 sq = _mm_sqrt_ps(_mm_max_ps(disc, zero));
+  const __m128 q = _mm_xor_ps(_mm_add_ps(B, _mm_or_ps(sq, _mm_and_ps(B, sign))), sign);
+  const __m128 has0 = _mm_and_ps(real, _mm_cmpneq_ps(A, zero));
+  const __m128 has1 = _mm_and_ps(real, _mm_cmpneq_ps(q, zero));
+  const __m128 l0 = _mm_div_ps(q, _mm_or_ps(_mm_and_ps(has0, A), _mm_andnot_ps(has0, one)));
+  const __m128 l1 = _mm_div_ps(C, _mm_or_ps(_mm_and_ps(has1, q), _mm_andnot_ps(has1, one)));
+  const __m128 bandLo = _mm_load_ps(w.bandLo), bandHi = _mm_load_ps(w.bandHi);
+  const __m128 x0l = _mm_add_ps(x0, _mm_mul_ps(l0, da)), x1l = _mm_add_ps(x0, _mm_mul_ps(l1, da));
+  const __m128 in0 =
+      _mm_and_ps(has0, _mm_and_ps(_mm_cmpge_ps(x0l, bandLo), _mm_cmple_ps(x0l, bandHi)));
+  const __m128 in1 =
+      _mm_and_ps(has1, _mm_and_ps(_mm_cmpge_ps(x1l, bandLo), _mm_cmple_ps(x1l, bandHi)));
+  const __m128 negEps = _mm_xor_ps(eps, sign);
+  const __m128 crossesK =
+      _mm_or_ps(_mm_and_ps(has0, _mm_cmpge_ps(_mm_add_ps(r0, _mm_mul_ps(sl, x0l)), negEps)),
+                _mm_and_ps(has1, _mm_cmpge_ps(_mm_add_ps(r0, _mm_mul_ps(sl, x1l)), negEps)));
+  // No cap crossing counts where both lateral ones do, or where the line misses K.
+  const __m128 skipCaps =
+      _mm_or_ps(_mm_and_ps(in0, in1),
+                _mm_andnot_ps(crossesK, _mm_or_ps(_mm_cmplt_ps(g, zero), _mm_cmpgt_ps(C, zero))));
+  alignas(16) float t[6][4];
+  _mm_store_ps(t[0], orInf(in0, l0));
+  _mm_store_ps(t[1], orInf(in1, l1));
+  // The caps: both roots of each end sphere, kept on its side of the band.
+  auto caps = [&](__m128 cx, __m128 cy, __m128 cz, __m128 r, __m128 side, bool start, float* out0,
+                  float* out1) {
+    const __m128 wx = _mm_sub_ps(ox, cx), wy = _mm_sub_ps(oy, cy), wz = _mm_sub_ps(oz, cz);
+    const __m128 b = dot4(wx, wy, wz, dx, dy, dz);
+    const __m128 vx = _mm_sub_ps(wx, _mm_mul_ps(b, dx)), vy = _mm_sub_ps(wy, _mm_mul_ps(b, dy)),
+                 vz = _mm_sub_ps(wz, _mm_mul_ps(b, dz));
+    const __m128 h = _mm_sub_ps(_mm_mul_ps(r, r), dot4(vx, vy, vz, vx, vy, vz));
+    const __m128 meets = _mm_andnot_ps(skipCaps, _mm_cmpge_ps(h, zero));
+    const __m128 root = _mm_sqrt_ps(_mm_max_ps(h, zero)), nb = _mm_xor_ps(b, sign);
+    const __m128 t0 = _mm_sub_ps(nb, root), t1 = _mm_add_ps(nb, root);
+    const __m128 a0 = _mm_add_ps(x0, _mm_mul_ps(t0, da)), a1 = _mm_add_ps(x0, _mm_mul_ps(t1, da));
+    const __m128 k0 = start ? _mm_cmple_ps(a0, side) : _mm_cmpge_ps(a0, side);
+    const __m128 k1 = start ? _mm_cmple_ps(a1, side) : _mm_cmpge_ps(a1, side);
+    _mm_store_ps(out0, orInf(_mm_and_ps(meets, k0), t0));
+    _mm_store_ps(out1, orInf(_mm_and_ps(meets, k1), t1));
+  };
+  caps(_mm_load_ps(w.cx), _mm_load_ps(w.cy), _mm_load_ps(w.cz), r0, _mm_load_ps(w.capLo), true,
+       t[2], t[3]);
+  caps(_mm_load_ps(w.c1x), _mm_load_ps(w.c1y), _mm_load_ps(w.c1z), _mm_load_ps(w.r1),
+       _mm_load_ps(w.capHi), false, t[4], t[5]);
+  static constexpr uint8_t kPieces[6] = {kLateral, kLateral, kCap0, kCap0, kCap1, kCap1};
+  for (uint8_t i = 0; i < 3; ++i)
+    for (int j = 0; j < 6; ++j)
+      if (t[j][i] < x.lo) x.lo = t[j][i], x.loPiece = uint8_t(kPieces[j] + i);
+#else
+  (void)w;
+  for (uint8_t i = 0; i < 3; ++i) coneCrossings(prim.cones[i], i, o, d, x);
+#endif
+  (void)prim;
+}
+
 // Crossing of the line with a tangent triangle (Moeller and Trumbore 1997), with a small
 // barycentric tolerance so that a ray through the seam between a triangle and an edge cone is
 // seen by at least one of them. Moeller-Trumbore divides by det, the sine of the angle between
@@ -199,7 +297,7 @@ inline void triangleCrossing(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 n,
 // outside): when a wedge's entering tangent triangle gives one, the exit is left unsolved (set
 // to the entry). The entry is the same either way.
 inline Crossings primitiveCrossings(const Primitive& prim, glm::vec3 o, glm::vec3 d,
-                                    float entryFrom = kInf) {
+                                    float entryFrom = kInf, const WedgeRay* cones = nullptr) {
   Crossings x;
   float t0, t1;
   switch (prim.kind) {
@@ -252,6 +350,24 @@ inline Crossings primitiveCrossings(const Primitive& prim, glm::vec3 o, glm::vec
     if (enter.any() && leave.any() && enter.lo < leave.hi) {
       x.add(enter.lo, enter.loPiece), x.add(leave.hi, leave.hiPiece);
       return x;
+    }
+    // A first hit from outside needs only the entry, the full path's x.lo below: an entering
+    // triangle's crossing where one is crossed, else the earliest edge-cone crossing (four-wide),
+    // lowered to a leaving triangle's crossing as the full path lowers it. An entry before
+    // entryFrom (the origin may be inside the wedge) takes the full path.
+    if (cones && entryFrom < kInf) {
+      Crossings e;
+      if (enter.any()) {
+        e.lo = enter.lo, e.loPiece = enter.loPiece;
+      } else {
+        coneEntries(prim, *cones, o, d, e);
+        if (leave.any()) e.lo = std::min(e.lo, leave.hi);
+      }
+      if (e.lo == kInf) return x;  // no crossing at all: a miss
+      if (e.lo >= entryFrom) {
+        e.hi = e.lo, e.hiPiece = e.loPiece;
+        return e;
+      }
     }
     if (enter.any() || leave.any()) {
       for (uint8_t i = 0; i < 3; ++i) coneCrossings(prim.cones[i], i, o, d, x);
@@ -320,9 +436,11 @@ inline bool boundingInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, Sp
 
 // The exact interval once the bounding sphere is known to be met: the crossings from the origin
 // moved by @p shift.
+// With @p cones (the primitive's WedgeRay, when used) an entry-only test of a wedge solves its edge
+// cones four-wide.
 inline bool exactInterval(const Primitive& prim, glm::vec3 o, glm::vec3 d, float shift, Span& out,
-                          bool entryOnly = false) {
-  Crossings x = primitiveCrossings(prim, o + shift * d, d, entryOnly ? -shift : kInf);
+                          bool entryOnly = false, const WedgeRay* cones = nullptr) {
+  Crossings x = primitiveCrossings(prim, o + shift * d, d, entryOnly ? -shift : kInf, cones);
   if (!x.any()) return false;
   out = {x.lo + shift, x.hi + shift, x.loPiece, x.hiPiece};
   return true;
@@ -610,6 +728,7 @@ struct Candidate {
 struct FirstEntry {
   static constexpr int kPending = 32;
   const std::vector<Primitive>& prims;
+  const std::vector<WedgeRay>& wedges;
   const PreparedRay& r;
   float best;
   const float tol;   // the shape's boundaryTolerance()
@@ -620,8 +739,12 @@ struct FirstEntry {
   int head = 0, count = 0;      // pending[head, count) is waiting, sorted by (bound, item)
   Candidate pending[kPending];  // left uninitialised: only [head, count) is read
 
-  FirstEntry(const std::vector<Primitive>& p, const PreparedRay& ray, float tolerance)
-      : prims(p), r(ray), best(ray.maxT), tol(tolerance) {
+  FirstEntry(const Shape& shape, const PreparedRay& ray)
+      : prims(shape.primitives()),
+        wedges(shape.wedgeRays()),
+        r(ray),
+        best(ray.maxT),
+        tol(shape.boundaryTolerance()) {
     setBest(ray.maxT);
   }
 
@@ -636,6 +759,9 @@ struct FirstEntry {
     best = t;
     cut = t < 1e30f ? t + (1e-6f * t + tol) : kInf;
   }
+
+  // The four-wide edge cones of primitive @p i, when it has them.
+  const WedgeRay* conesOf(uint32_t i) const { return wedges[i].used ? &wedges[i] : nullptr; }
 
   // True while some candidate waits.
   bool waiting() const { return head < count; }
@@ -668,7 +794,9 @@ struct FirstEntry {
       }
       if (c.bound > limit) return;
       Span iv;
-      if (!exactInterval(prims[c.item], r.o, r.d, c.shift, iv, true) || iv.exit < 0.0f) continue;
+      if (!exactInterval(prims[c.item], r.o, r.d, c.shift, iv, true, conesOf(c.item)) ||
+          iv.exit < 0.0f)
+        continue;
       if (iv.enter < 0.0f) {
         inside = true;
         return;
@@ -702,7 +830,7 @@ struct FirstEntry {
     if (!entryBound(prims[item], bounds[item], r, tbox, cutoff(), shift, bound)) return false;
     if (any) {
       Span iv;
-      if (!exactInterval(prims[item], r.o, r.d, shift, iv, true) || iv.exit < 0.0f ||
+      if (!exactInterval(prims[item], r.o, r.d, shift, iv, true, conesOf(item)) || iv.exit < 0.0f ||
           iv.enter > best)
         return false;
       if (iv.enter < 0.0f) {
@@ -729,8 +857,7 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
                     bool& inside) {
   const Bvh& bvh = shape.bvh();
   const auto& nodes = bvh.nodes();
-  const auto& prims = shape.primitives();
-  FirstEntry fe(prims, r, shape.boundaryTolerance());
+  FirstEntry fe(shape, r);
   if (nodes.empty()) return fe.finish(best, piece, inside);
   struct Entry {
     uint32_t node;
@@ -835,7 +962,7 @@ unsigned wideSlab(const WideNode& n, const PreparedRay& r, float tmax, float* tn
 uint32_t firstEntryWide(const Shape& shape, const PreparedRay& r, bool any, float& best,
                         uint8_t& piece, bool& inside) {
   const std::vector<WideNode>& wide = shape.wideNodes();
-  FirstEntry fe(shape.primitives(), r, shape.boundaryTolerance());
+  FirstEntry fe(shape, r);
   struct Entry {
     uint32_t node;
     float t;

@@ -82,6 +82,32 @@ RayBound makeRayBound(const Primitive& prim, float slack) {
   return b;
 }
 
+// The wedge's edge cones lane by lane for ray casts (see WedgeRay), each constant formed as
+// raycast.cpp's scalar cone test forms it, so that both give the same crossings bit for bit.
+WedgeRay makeWedgeRay(const Primitive& prim) {
+  WedgeRay w;
+  if (prim.kind != PrimitiveKind::Wedge || !prim.hasTangentPlanes) return w;
+  for (int lane = 0; lane < 4; ++lane) {
+    const RoundConeData& k = prim.cones[lane % 3];
+    if (!(k.length > 0.0f)) return w;
+    const float s = k.dr * k.invLength, r1 = k.r0 + k.dr;
+    const float lo = -s * k.r0, hi = k.length - s * r1;
+    const float eps = 1e-5f * (k.length + k.r0 + r1);
+    const glm::vec3 c1 = k.c0 + k.length * k.axis;
+    w.cx[lane] = k.c0.x, w.cy[lane] = k.c0.y, w.cz[lane] = k.c0.z;
+    w.c1x[lane] = c1.x, w.c1y[lane] = c1.y, w.c1z[lane] = c1.z;
+    w.ax[lane] = k.axis.x, w.ay[lane] = k.axis.y, w.az[lane] = k.axis.z;
+    w.r0[lane] = k.r0, w.r1[lane] = r1;
+    w.s[lane] = s;
+    w.c2[lane] = 1.0f - s * s;
+    w.eps[lane] = eps;
+    w.bandLo[lane] = lo - eps, w.bandHi[lane] = hi + eps;
+    w.capLo[lane] = lo + eps, w.capHi[lane] = hi - eps;
+  }
+  w.used = true;
+  return w;
+}
+
 }  // namespace
 
 // The hot query paths ask GCC and Clang to inline everything they call (flatten): the primitive
@@ -143,6 +169,8 @@ Shape::Shape(const SphereMesh& input, const ShapeSettings& settings) {
   bvh_ = Bvh::build(boxes, {.maxLeafSize = 4});
   rayBounds_.reserve(primitives_.size());
   for (const Primitive& p : primitives_) rayBounds_.push_back(makeRayBound(p, pad.x));
+  wedgeRays_.reserve(primitives_.size());
+  for (const Primitive& p : primitives_) wedgeRays_.push_back(makeWedgeRay(p));
   if (settings.rayTraversal == RayTraversal::Wide) buildWideBvh();
   tolerance_ = 4e-6f * scale;
   if (settings.candidateGrid) buildGrid();

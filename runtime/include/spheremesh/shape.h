@@ -46,6 +46,23 @@ struct alignas(16) RayBound {
   uint32_t count = 0;  ///< Planes in use (0 for a sphere: its bounding sphere is exact).
 };
 
+/// A wedge's three edge cones lane by lane (lane i: the edge from corner i to corner i + 1; lane 3
+/// repeats lane 0), for ray casts' four-wide first entry (raycast.cpp), with the constants of the
+/// scalar cone test precomputed as it computes them. `used` is false where it does not apply: not
+/// a wedge with tangent planes, or an edge of length 0.
+struct alignas(16) WedgeRay {
+  float cx[4], cy[4], cz[4];     ///< Start sphere centres (corner i).
+  float c1x[4], c1y[4], c1z[4];  ///< End sphere centres, c0 + L u as the scalar test forms them.
+  float ax[4], ay[4], az[4];     ///< Unit axes u.
+  float r0[4], r1[4];            ///< Start and end radii.
+  float s[4];                    ///< dr / L, the lateral surface's slope.
+  float c2[4];                   ///< 1 - s^2.
+  float eps[4];                  ///< Seam tolerance 1e-5 (L + r0 + r1).
+  float bandLo[4], bandHi[4];    ///< Lateral band -s r0 - eps <= x <= L - s r1 + eps.
+  float capLo[4], capHi[4];      ///< Caps: x <= -s r0 + eps (start), x >= L - s r1 - eps (end).
+  bool used = false;             ///< Whether ray casts use this entry.
+};
+
 /// A node of the eight-wide BVH that ray casts walk: up to eight children's boxes coordinate by
 /// coordinate (tested eight at a time with AVX, four with SSE2), each child a node or a primitive.
 /// Collapsed from the binary BVH (Wald et al. 2008, "Getting rid of packets"; Embree's BVH8), so
@@ -115,6 +132,8 @@ class Shape {
   const Bvh& bvh() const { return bvh_; }
   /// Per primitive, the half-spaces that ray casts clip against first (parallel to primitives()).
   const std::vector<RayBound>& rayBounds() const { return rayBounds_; }
+  /// Per primitive, the wedge's edge cones for the four-wide ray entry (parallel to primitives()).
+  const std::vector<WedgeRay>& wedgeRays() const { return wedgeRays_; }
   /// The eight-wide BVH of the ray casts, root first (empty with RayTraversal::Binary).
   const std::vector<WideNode>& wideNodes() const { return wideNodes_; }
   /// True when the candidate grid was built (asked for, and the shape is small enough).
@@ -149,6 +168,7 @@ class Shape {
   std::vector<PrimitiveSource> sources_;
   Bvh bvh_;
   std::vector<RayBound> rayBounds_;
+  std::vector<WedgeRay> wedgeRays_;
   std::vector<WideNode> wideNodes_;
   Aabb bounds_;
   float tolerance_ = 0.0f;
