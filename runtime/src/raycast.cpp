@@ -245,10 +245,23 @@ inline void coneEntries(const Primitive& prim, const WedgeRay& w, glm::vec3 o, g
        t[2], t[3]);
   caps(_mm_load_ps(w.c1x), _mm_load_ps(w.c1y), _mm_load_ps(w.c1z), _mm_load_ps(w.r1),
        _mm_load_ps(w.capHi), false, t[4], t[5]);
+  // The earliest, and of equal ones the first in coneCrossings()'s order (cone by cone; lateral,
+  // start cap, end cap): the lowest lane holding the minimum, then the first of its six.
+  __m128 m = _mm_min_ps(_mm_min_ps(_mm_load_ps(t[0]), _mm_load_ps(t[1])),
+                        _mm_min_ps(_mm_min_ps(_mm_load_ps(t[2]), _mm_load_ps(t[3])),
+                                   _mm_min_ps(_mm_load_ps(t[4]), _mm_load_ps(t[5]))));
+  m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
+  m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+  const float best = _mm_cvtss_f32(m);
+  if (!(best < x.lo)) return;
+  int mask[6], lanes = 0;
+  for (int j = 0; j < 6; ++j)
+    lanes |= mask[j] = _mm_movemask_ps(_mm_cmpeq_ps(_mm_load_ps(t[j]), m));
+  const int lane = __builtin_ctz(unsigned(lanes) & 7u);
   static constexpr uint8_t kPieces[6] = {kLateral, kLateral, kCap0, kCap0, kCap1, kCap1};
-  for (uint8_t i = 0; i < 3; ++i)
-    for (int j = 0; j < 6; ++j)
-      if (t[j][i] < x.lo) x.lo = t[j][i], x.loPiece = uint8_t(kPieces[j] + i);
+  int j = 0;
+  while (!(mask[j] >> lane & 1)) ++j;
+  x.lo = best, x.loPiece = uint8_t(kPieces[j] + lane);
 #else
   (void)w;
   for (uint8_t i = 0; i < 3; ++i) coneCrossings(prim.cones[i], i, o, d, x);
@@ -263,10 +276,10 @@ inline void coneEntries(const Primitive& prim, const WedgeRay& w, glm::vec3 o, g
 // face) its barycentrics lose every digit and can accept a point far off the triangle. There the
 // crossing is taken with the plane n . x = n . a instead and kept only when that point itself lies
 // in the triangle, so whatever t rounding gives, the point reported is on the face.
-inline void triangleCrossing(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 n, glm::vec3 o,
-                             glm::vec3 d, uint8_t piece, Crossings& out) {
+// Its edges e1 = b - a and e2 = c - a come precomputed (WedgeRay) or from the overload below.
+inline void triangleCrossing(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 e1, glm::vec3 e2,
+                             glm::vec3 n, glm::vec3 o, glm::vec3 d, uint8_t piece, Crossings& out) {
   constexpr float kTol = 1e-6f;
-  const glm::vec3 e1 = b - a, e2 = c - a;
   const float nd = glm::dot(n, d);  // n is the triangle's unit normal (its tangent plane's)
   if (std::abs(nd) < 1e-4f) {
     if (std::abs(nd) < 1e-12f) return;  // in or parallel to the plane: the edge cones see it
@@ -290,6 +303,11 @@ inline void triangleCrossing(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 n,
   const float v = glm::dot(d, qv) * inv;
   if (v < -kTol || u + v > 1.0f + kTol) return;
   out.add(glm::dot(e2, qv) * inv, piece);
+}
+
+inline void triangleCrossing(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 n, glm::vec3 o,
+                             glm::vec3 d, uint8_t piece, Crossings& out) {
+  triangleCrossing(a, b, c, b - a, c - a, n, o, d, piece, out);
 }
 
 // The crossings of one primitive with the line o + t d (o already moved near the primitive).
@@ -337,10 +355,17 @@ inline Crossings primitiveCrossings(const Primitive& prim, glm::vec3 o, glm::vec
       const bool plus = (k == 0) != (minusEnters && !plusEnters);
       const glm::vec3& n = plus ? prim.nPlus : prim.nMinus;
       const bool enters = plus ? plusEnters : minusEnters;
-      triangleCrossing(prim.corners[0].center + prim.corners[0].radius * n,
-                       prim.corners[1].center + prim.corners[1].radius * n,
-                       prim.corners[2].center + prim.corners[2].radius * n, n, o, d,
-                       plus ? kPlus : kMinus, enters ? enter : leave);
+      if (cones) {  // the same corners and edges, precomputed
+        const int f = plus ? 0 : 1;
+        const glm::vec3* v = cones->tangentCorners[f];
+        triangleCrossing(v[0], v[1], v[2], cones->tangentEdges[f][0], cones->tangentEdges[f][1], n,
+                         o, d, plus ? kPlus : kMinus, enters ? enter : leave);
+      } else {
+        triangleCrossing(prim.corners[0].center + prim.corners[0].radius * n,
+                         prim.corners[1].center + prim.corners[1].radius * n,
+                         prim.corners[2].center + prim.corners[2].radius * n, n, o, d,
+                         plus ? kPlus : kMinus, enters ? enter : leave);
+      }
       if (k == 0 && enters && enter.any() && enter.lo >= entryFrom) {
         enter.hi = enter.lo, enter.hiPiece = enter.loPiece;
         return enter;

@@ -104,6 +104,13 @@ WedgeRay makeWedgeRay(const Primitive& prim) {
     w.bandLo[lane] = lo - eps, w.bandHi[lane] = hi + eps;
     w.capLo[lane] = lo + eps, w.capHi[lane] = hi - eps;
   }
+  for (int f = 0; f < 2; ++f) {
+    const glm::vec3 n = f == 0 ? prim.nPlus : prim.nMinus;
+    glm::vec3* v = w.tangentCorners[f];
+    for (int i = 0; i < 3; ++i) v[i] = prim.corners[i].center + prim.corners[i].radius * n;
+    w.tangentEdges[f][0] = v[1] - v[0];
+    w.tangentEdges[f][1] = v[2] - v[0];
+  }
   w.used = true;
   return w;
 }

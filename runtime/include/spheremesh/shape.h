@@ -51,16 +51,18 @@ struct alignas(16) RayBound {
 /// scalar cone test precomputed as it computes them. `used` is false where it does not apply: not
 /// a wedge with tangent planes, or an edge of length 0.
 struct alignas(16) WedgeRay {
-  float cx[4], cy[4], cz[4];     ///< Start sphere centres (corner i).
-  float c1x[4], c1y[4], c1z[4];  ///< End sphere centres, c0 + L u as the scalar test forms them.
-  float ax[4], ay[4], az[4];     ///< Unit axes u.
-  float r0[4], r1[4];            ///< Start and end radii.
-  float s[4];                    ///< dr / L, the lateral surface's slope.
-  float c2[4];                   ///< 1 - s^2.
-  float eps[4];                  ///< Seam tolerance 1e-5 (L + r0 + r1).
-  float bandLo[4], bandHi[4];    ///< Lateral band -s r0 - eps <= x <= L - s r1 + eps.
-  float capLo[4], capHi[4];      ///< Caps: x <= -s r0 + eps (start), x >= L - s r1 - eps (end).
-  bool used = false;             ///< Whether ray casts use this entry.
+  float cx[4], cy[4], cz[4];       ///< Start sphere centres (corner i).
+  float c1x[4], c1y[4], c1z[4];    ///< End sphere centres, c0 + L u as the scalar test forms them.
+  float ax[4], ay[4], az[4];       ///< Unit axes u.
+  float r0[4], r1[4];              ///< Start and end radii.
+  float s[4];                      ///< dr / L, the lateral surface's slope.
+  float c2[4];                     ///< 1 - s^2.
+  float eps[4];                    ///< Seam tolerance 1e-5 (L + r0 + r1).
+  float bandLo[4], bandHi[4];      ///< Lateral band -s r0 - eps <= x <= L - s r1 + eps.
+  float capLo[4], capHi[4];        ///< Caps: x <= -s r0 + eps (start), x >= L - s r1 - eps (end).
+  glm::vec3 tangentCorners[2][3];  ///< Tangent triangles' corners c_i + r_i n (n+, then n-).
+  glm::vec3 tangentEdges[2][2];    ///< Their edges b - a and c - a.
+  bool used = false;               ///< Whether ray casts use this entry.
 };
 
 /// A node of the eight-wide BVH that ray casts walk: up to eight children's boxes coordinate by
