@@ -1,7 +1,9 @@
 // libFuzzer target: validation plus the exact queries. The input is read as a `.sphere-mesh`
 // text; when it is valid, a Shape is compiled and queried at points spread over and around its
 // bounds; every answer must be finite and the closest point must lie on the boundary. Rays through
-// the same points must get the same first hit from the eight-wide and the binary BVH walks.
+// the same points must get the same first hit from the eight-wide and the binary BVH walks, and the
+// boundary pieces must not miss a hit that does not graze.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -32,7 +34,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   spheremesh::ShapeSettings gridSettings;
   gridSettings.candidateGrid = true;
   spheremesh::Shape gridShape(mesh, gridSettings);
-  spheremesh::Shape binaryShape(mesh, {.rayTraversal = spheremesh::RayTraversal::Binary});
+  spheremesh::Shape binaryShape(
+      mesh, {.rayTraversal = spheremesh::RayTraversal::Binary, .rayPieces = false});
+  spheremesh::Shape wideShape(mesh, {.rayPieces = false});
   uint32_t state = 12345u + static_cast<uint32_t>(size);
   auto next = [&] {
     state = state * 1664525u + 1013904223u;
@@ -57,13 +61,36 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // order; what must hold anyway: the same hit or miss, and every hit point on the boundary.
     const glm::vec3 toward = box.min + extent * glm::vec3(next(), next(), next());
     const spheremesh::Ray ray{p, toward - p, 4.0f * scale};
-    const auto wideHit = spheremesh::raycast(shape, ray);
+    const auto wideHit = spheremesh::raycast(wideShape, ray);
     const auto binaryHit = spheremesh::raycast(binaryShape, ray);
     if (bool(wideHit) != bool(binaryHit)) {
       std::fprintf(stderr, "wide and binary ray walks disagree on hit or miss\n");
       std::abort();
     }
-    for (const auto& hit : {wideHit, binaryHit}) {
+    // The boundary pieces (first hits from outside the bounds) solve the crossings the primitive
+    // walk solves and more (whole corner spheres), without its half-space bounds: they may miss
+    // only where the walk's hit grazes, or where float cannot resolve the primitive hit (corner
+    // coordinates over 10^4 times its largest radius: the long cone seeds, 0.02 thick at 10^6,
+    // below an ulp), or where rounding has moved that hit off the boundary by more than 1e-5 of
+    // the scale. Every hit of either must still lie on the boundary to 1e-3 of it (below).
+    auto resolved = [&](const spheremesh::RayHit& h) {
+      const spheremesh::Primitive& prim = shape.primitives()[h.primitive];
+      float reach = 0.0f, radius = 0.0f;
+      for (int k = 0; k < prim.cornerCount; ++k) {
+        const glm::vec3 c = prim.corners[k].center;
+        reach = std::max({reach, std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});
+        radius = std::max(radius, prim.corners[k].radius);
+      }
+      return reach <= 1e4f * radius;
+    };
+    const auto pieceHit = spheremesh::raycast(shape, ray);
+    if (wideHit && !pieceHit && resolved(*wideHit) &&
+        std::fabs(shape.signedDistance(wideHit->point)) <= 1e-5f * scale &&
+        !(std::fabs(glm::dot(wideHit->normal, glm::normalize(ray.direction))) < 1e-2f)) {
+      std::fprintf(stderr, "the boundary pieces miss a hit that does not graze\n");
+      std::abort();
+    }
+    for (const auto& hit : {wideHit, binaryHit, pieceHit}) {
       const float off = hit ? std::fabs(shape.signedDistance(hit->point)) : 0.0f;
       if (!(off <= 1e-3f * scale)) {
         std::fprintf(stderr, "ray hit point is %g off the boundary (scale %g)\n", off, scale);

@@ -299,7 +299,10 @@ TEST(RaycastShape, AllHitsAlternateAndMatchMarching) {
       auto first = raycast(shape, {o, d, 8.0f});
       ASSERT_EQ(bool(first), !all.empty());
       if (first) {
-        EXPECT_EQ(first->distance, all[0].distance);
+        // From outside the bounds the first hit comes from the boundary pieces
+        // (ShapeSettings::rayPieces), the all-hits list from the primitives: the same crossing,
+        // up to the rounding of which piece gives it.
+        EXPECT_NEAR(first->distance, all[0].distance, 1e-5f);
       }
       // Midpoints between consecutive crossings: inside between entry and exit, else outside.
       for (size_t i = 0; i + 1 < all.size(); ++i) {
@@ -392,7 +395,8 @@ TEST(RaycastShape, OneElementShapeMatchesItsPrimitiveOnGrazingRays) {
       m.triangles = {{0, 1, 2}};
     if (e % 3 == 0) m.spheres.pop_back();
     // Both traversals (RayTraversal): each has its own cull in front of the exact test.
-    const Shape shape(m, {.rayTraversal = e % 2 ? RayTraversal::Binary : RayTraversal::Wide});
+    const Shape shape(
+        m, {.rayTraversal = e % 2 ? RayTraversal::Binary : RayTraversal::Wide, .rayPieces = false});
     ASSERT_EQ(shape.primitives().size(), 1u);
     ASSERT_EQ(shape.wideNodes().empty(), e % 2 == 1);
     const Primitive& prim = shape.primitives()[0];
@@ -420,6 +424,106 @@ TEST(RaycastShape, OneElementShapeMatchesItsPrimitiveOnGrazingRays) {
   EXPECT_GT(grazes, 2000);
 }
 
+// First hits from outside the bounds walk the boundary pieces (ShapeSettings::rayPieces); the
+// oracle is the per-primitive walk of the same shape, itself checked against sphere tracing
+// above. Random overlapping meshes of 3 to 400 spheres (engulfed pieces, shared edges and corners),
+// rays from all around aimed into the box and, half of them, just past a primitive's boundary
+// (grazing it). Same hit or miss except where the ray grazes (|n . d| < 1e-3 at the hit, counted
+// and bounded), the same distance to rounding, hit points on the boundary, normals alike off the
+// creases; any hit agrees.
+TEST(RaycastShape, PieceWalkMatchesThePrimitiveWalk) {
+  int hits = 0, grazingDisagreements = 0, rays = 0, normalsApart = 0;
+  for (uint32_t seed = 61; seed <= 70; ++seed) {
+    const int spheres[] = {3, 8, 40, 120, 400};
+    const SphereMesh mesh = randomMesh(seed, spheres[seed % 5]);
+    const Shape pieces(mesh), walk(mesh, {.rayPieces = false});
+    ASSERT_FALSE(pieces.rayPieces().empty());
+    const Aabb box = pieces.bounds();
+    const float size = glm::length(box.extent());
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f), w(0.0f, 1.0f);
+    for (int k = 0; k < 1000; ++k) {
+      glm::vec3 dir(u(rng), u(rng), u(rng));
+      if (glm::length(dir) < 1e-2f) continue;
+      const glm::vec3 o = box.center() + size * glm::normalize(dir);
+      glm::vec3 target = box.min + box.extent() * glm::vec3(w(rng), w(rng), w(rng));
+      if (k % 2) {  // just outside a primitive, next to its boundary
+        const Primitive& prim = pieces.primitives()[k % pieces.primitives().size()];
+        const ClosestPoint c = closest(prim, target);
+        target = c.point + 1e-4f * size * c.normal;
+      }
+      const Ray ray{o, glm::normalize(target - o), 3.0f * size};
+      ++rays;
+      const auto got = raycast(pieces, ray), want = raycast(walk, ray);
+      EXPECT_EQ(raycastAny(pieces, ray), bool(got));
+      // Unbounded (maxDistance infinite, the default): the same answer; a piece the ray's box
+      // test lets through but the ray misses must not count as a hit at infinity.
+      const auto unbounded = raycast(pieces, Ray{ray.origin, ray.direction});
+      ASSERT_EQ(bool(unbounded), bool(got)) << seed << " " << k;
+      if (got) {
+        EXPECT_EQ(unbounded->distance, got->distance);
+      }
+      if (bool(got) != bool(want)) {
+        const RayHit& h = got ? *got : *want;
+        EXPECT_LT(std::abs(glm::dot(h.normal, ray.direction)), 1e-3f) << seed << " " << k;
+        ++grazingDisagreements;
+        continue;
+      }
+      if (!got) continue;
+      ++hits;
+      EXPECT_FALSE(got->exit);
+      EXPECT_NEAR(got->distance, want->distance, 1e-5f * size) << seed << " " << k;
+      // On the boundary as closely as the walk's own hit (near a zero-radius corner neither is
+      // within 1e-5 of the size, nor its lateral normal within 1e-5 of unit length).
+      EXPECT_LT(std::abs(pieces.signedDistance(got->point)),
+                std::abs(walk.signedDistance(want->point)) + 1e-5f * size)
+          << seed << " " << k;
+      EXPECT_NEAR(glm::length(got->normal), 1.0f, 1e-3f);
+      normalsApart += glm::dot(got->normal, want->normal) < 0.999f;
+    }
+  }
+  EXPECT_GT(hits, 4000);
+  EXPECT_LE(grazingDisagreements, rays / 1000);
+  EXPECT_LE(normalsApart, hits / 200);  // a hit on a crease between two primitives: either normal
+}
+
+// The pieces are listed once however many primitives share them, and pieces strictly inside
+// another primitive are left out. Two triangles sharing an edge: 4 corner spheres (not 6), 5 edge
+// cones (not 6), 4 tangent triangles; a small sphere deep inside one wedge adds no piece, one
+// crossing its boundary adds its sphere.
+TEST(RaycastShape, BoundaryPiecesAreSharedAndEngulfedOnesLeftOut) {
+  SphereMesh m;
+  m.spheres = {{{0, 0, 0}, 0.3f}, {{2, 0, 0}, 0.35f}, {{1, 1.5f, 0}, 0.3f}, {{1, -1.5f, 0}, 0.4f}};
+  m.triangles = {{0, 1, 2}, {0, 3, 1}};
+  auto count = [](const Shape& s, RayPieceKind kind) {
+    return std::count_if(s.rayPieces().begin(), s.rayPieces().end(),
+                         [&](const RayPiece& p) { return p.kind == kind; });
+  };
+  const Shape two(m);
+  EXPECT_EQ(count(two, RayPieceKind::Sphere), 4);
+  EXPECT_EQ(count(two, RayPieceKind::Lateral), 5);
+  EXPECT_EQ(count(two, RayPieceKind::Face), 4);
+  m.spheres.push_back({{1, 0.5f, 0}, 0.05f});     // well inside the first wedge: no piece
+  m.spheres.push_back({{1, 0.5f, 0.25f}, 0.1f});  // sticks out of its face: a piece
+  const Shape more(m);
+  EXPECT_EQ(more.primitives().size(), 4u);
+  EXPECT_EQ(count(more, RayPieceKind::Sphere), 5);
+  // And the pieces still give the solid's first hits (the primitive walk as the oracle).
+  const Shape walk(m, {.rayPieces = false});
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int k = 0; k < 2000; ++k) {
+    const glm::vec3 o = 6.0f * glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + 1e-3f);
+    const glm::vec3 target(1.0f + u(rng), 1.5f * u(rng), 0.4f * u(rng));
+    const Ray ray{o, glm::normalize(target - o), 20.0f};
+    const auto got = raycast(more, ray), want = raycast(walk, ray);
+    ASSERT_EQ(bool(got), bool(want)) << k;
+    if (got) {
+      EXPECT_NEAR(got->distance, want->distance, 1e-5f) << k;
+    }
+  }
+}
+
 // A shape's first hit on a wedge solves the three edge cones four-wide (raycast.cpp,
 // coneEntries); a single primitive's cast solves them one by one. Both must agree bit for bit, the
 // reported piece (hence the normal) included, on the wedges builders make: slender (two corners
@@ -440,7 +544,7 @@ TEST(RaycastShape, FourWideEdgeConesMatchTheScalarConeTestBitForBit) {
     SphereMesh m;
     m.spheres = {s[0], s[1], s[2]};
     m.triangles = {{0, 1, 2}};
-    const Shape shape(m);
+    const Shape shape(m, {.rayPieces = false});  // the per-primitive walk, four-wide
     if (shape.primitives().size() != 1) continue;
     const Primitive& prim = shape.primitives()[0];
     if (prim.kind != PrimitiveKind::Wedge || !shape.wedgeRays()[0].used) continue;
@@ -483,8 +587,8 @@ TEST(RaycastShape, WideAndBinaryTraversalsAgreeBitForBit) {
   for (uint32_t seed = 41; seed <= 48; ++seed) {
     const int spheres[] = {3, 8, 40, 120, 400};
     const SphereMesh mesh = randomMesh(seed, spheres[seed % 5]);
-    const Shape wide(mesh, {.rayTraversal = RayTraversal::Wide});
-    const Shape binary(mesh, {.rayTraversal = RayTraversal::Binary});
+    const Shape wide(mesh, {.rayTraversal = RayTraversal::Wide, .rayPieces = false});
+    const Shape binary(mesh, {.rayTraversal = RayTraversal::Binary, .rayPieces = false});
     ASSERT_FALSE(wide.wideNodes().empty());
     ASSERT_TRUE(binary.wideNodes().empty());
     std::mt19937 rng(seed);

@@ -26,6 +26,10 @@ namespace spheremesh {
 
 namespace {
 
+// A deforming collider's shape is rebuilt every step and only queried for distances: no ray-cast
+// pieces (ShapeSettings::rayPieces, several times the rest of the build).
+constexpr ShapeSettings kColliderShape{.rayPieces = false};
+
 constexpr uint32_t kGround = UINT32_MAX;
 
 bool finite(glm::vec3 v) {
@@ -483,7 +487,7 @@ ColliderId PhysicsWorld::createDeformingCollider(const DeformingColliderDef& def
   c.dynamicFriction = def.dynamicFriction;
   SphereMesh mesh = def.animation->meshAt(time() + def.timeOffset);
   c.spheres = mesh.spheres;
-  c.shape = std::make_shared<const Shape>(mesh);
+  c.shape = std::make_shared<const Shape>(mesh, kColliderShape);
   c.centerVelocity.assign(c.spheres.size(), glm::vec3(0.0f));
   c.radiusVelocity.assign(c.spheres.size(), 0.0f);
   colliders_.push_back(std::move(c));
@@ -560,7 +564,7 @@ void PhysicsWorld::updateColliders(float dt) {
           c.maxSurfaceSpeed, glm::length(c.centerVelocity[i]) + std::abs(c.radiusVelocity[i]));
     }
     c.spheres = mesh.spheres;
-    c.shape = std::make_shared<const Shape>(mesh);
+    c.shape = std::make_shared<const Shape>(mesh, kColliderShape);
   }
 }
 

@@ -33,7 +33,8 @@
 // shape's eight-wide BVH (Shape::wideNodes(): eight child boxes per AVX test, after Wald et al.
 // 2008 and Embree's BVH8), or over the binary one it was collapsed from (RayTraversal::Binary);
 // both see the same boxes and bounds, and ties go to the lower primitive index, so they agree bit
-// for bit.
+// for bit. A first hit from outside the shape's bounds skips all that and walks the boundary
+// pieces instead (Shape::rayPieces(), "first hits over the boundary pieces" below).
 
 #include "spheremesh/raycast.h"
 
@@ -102,6 +103,8 @@ inline bool sphereRoots(glm::vec3 c, float r, glm::vec3 o, glm::vec3 d, float& t
 }
 
 // Crossings of the line o + t d with the boundary of round cone @p i of a primitive.
+// With kCaps false, only the lateral crossings (a ray piece: the caps are pieces of their own).
+template <bool kCaps = true>
 inline void coneCrossings(const RoundConeData& k, uint8_t i, glm::vec3 o, glm::vec3 d,
                           Crossings& out) {
   float t0, t1;
@@ -147,7 +150,7 @@ inline void coneCrossings(const RoundConeData& k, uint8_t i, glm::vec3 o, glm::v
     crossesK = (has0 && k.r0 + s * x0l >= -eps) || (has1 && k.r0 + s * x1l >= -eps);
   }
   // Not crossing K: the line is all in K or all out; out when its point at t = 0 is (c y0 > g).
-  if (!crossesK && (g < 0.0f || C > 0.0f)) return;
+  if (!kCaps || (!crossesK && (g < 0.0f || C > 0.0f))) return;
   if (sphereRoots(k.c0, k.r0, o, d, t0, t1)) {
     if (x0 + t0 * dx <= lo + eps) out.add(t0, kCap0 + i);
     if (x0 + t1 * dx <= lo + eps) out.add(t1, kCap0 + i);
@@ -1043,8 +1046,157 @@ inline uint32_t findFirstEntry(const Shape& shape, const PreparedRay& r, bool an
                                    : firstEntryWide(shape, r, any, best, piece, inside);
 }
 
+// ---- first hits over the boundary pieces (Shape::rayPieces()) --------------------------------
+//
+// For an origin outside the shape's bounds, hence outside the solid, every crossing of a boundary
+// piece at t >= 0 is a point of the solid and the entry point lies on some piece, so the entry is
+// the earliest such crossing: no primitive's interval is needed, and a corner sphere or an edge
+// cone that several primitives share is solved once (on the builder's proxies most of a ray's
+// exact tests were the same cones again, from the wedges around an edge). Each piece is solved
+// from the origin moved next to its primitive's bounding sphere, as exactInterval() moves it, so
+// every crossing has the value the per-primitive test computes for it; only which one is taken
+// near a seam can differ (by rounding).
+
+// Whether @p o lies outside @p box by more than @p margin on some axis.
+inline bool outsideBox(const Aabb& box, glm::vec3 o, float margin) {
+  return o.x < box.min.x - margin || o.y < box.min.y - margin || o.z < box.min.z - margin ||
+         o.x > box.max.x + margin || o.y > box.max.y + margin || o.z > box.max.z + margin;
+}
+
+// The earliest crossing at t >= 0 of piece @p pc by the ray, or infinity.
+inline float pieceCrossing(const Primitive& prim, const RayPiece& pc, const PreparedRay& r) {
+  // The primitive's bounding sphere first, as exactInterval()'s callers test it: a piece lies in
+  // it, and the closed forms never see a line far from the primitive (whose quadratics can
+  // overflow at large scales).
+  SphereBound sb;
+  if (!boundingInterval(prim, r.o, r.d, sb) || sb.shift + sb.half < 0.0f) return kInf;
+  const float shift = sb.shift;
+  const glm::vec3 o = r.o + shift * r.d;
+  Crossings x;
+  switch (pc.kind) {
+    case RayPieceKind::Sphere: {
+      float t0, t1;
+      const Sphere& s = prim.corners[pc.index];
+      if (sphereRoots(s.center, s.radius, o, r.d, t0, t1)) x.add(t0, 0), x.add(t1, 0);
+      break;
+    }
+    case RayPieceKind::Lateral:
+      coneCrossings<false>(prim.cones[pc.index], pc.index, o, r.d, x);
+      break;
+    case RayPieceKind::Face: {
+      const glm::vec3& n = pc.index == 0 ? prim.nPlus : prim.nMinus;
+      triangleCrossing(prim.corners[0].center + prim.corners[0].radius * n,
+                       prim.corners[1].center + prim.corners[1].radius * n,
+                       prim.corners[2].center + prim.corners[2].radius * n, n, o, r.d, 0, x);
+      break;
+    }
+  }
+  if (!x.any()) return kInf;
+  // Both crossings behind the origin, or (the origin outside) the later one ahead.
+  if (x.lo + shift >= 0.0f) return x.lo + shift;
+  return x.hi + shift >= 0.0f ? x.hi + shift : kInf;
+}
+
+// Outward unit normal at boundary point @p p of piece @p pc.
+glm::vec3 pieceHitNormal(const Primitive& prim, const RayPiece& pc, glm::vec3 p) {
+  switch (pc.kind) {
+    case RayPieceKind::Sphere: {
+      const glm::vec3 n = p - prim.corners[pc.index].center;
+      const float len = glm::length(n);
+      return len > 0.0f ? n / len : closest(prim, p).normal;
+    }
+    case RayPieceKind::Lateral:
+      return pieceNormal(prim, uint8_t(kLateral + pc.index), p);
+    case RayPieceKind::Face:
+      return pc.index == 0 ? prim.nPlus : prim.nMinus;
+  }
+  return closest(prim, p).normal;
+}
+
+// The earliest piece crossing within [0, maxT] (with @p any, the first found): the piece, or
+// kNoPrimitive, with its parameter in @p best. The walk is firstEntryWide()'s over the pieces'
+// eight-wide BVH, each piece solved as soon as its box is met; of equal crossings the piece of
+// the lower primitive, then the lower piece, wins, whatever the visit order.
+uint32_t piecesFirstHit(const Shape& shape, const PreparedRay& r, bool any, float& best) {
+  const std::vector<WideNode>& wide = shape.pieceNodes();
+  const std::vector<RayPiece>& pieces = shape.rayPieces();
+  const std::vector<Primitive>& prims = shape.primitives();
+  uint32_t winner = kNoPrimitive;
+  best = r.maxT;
+  struct Entry {
+    uint32_t node;
+    float t;
+  };
+  Entry stack[7 * Bvh::kMaxDepth];
+  int top = 0;
+  uint32_t node = 0;
+  float tnode = 0.0f;
+  for (;;) {
+    if (tnode <= best) {
+      const WideNode& n = wide[node];
+      alignas(32) float tn[8];
+      unsigned mask = wideSlab(n, r, best, tn) & ((1u << n.count) - 1u);
+      Entry next[8];
+      int count = 0;
+      for (; mask; mask &= mask - 1) {
+        const unsigned lane = unsigned(__builtin_ctz(mask));
+        const uint32_t child = n.child[lane];
+        if (child & kWidePrimitive) {
+          if (tn[lane] > best) continue;
+          const uint32_t k = child & ~kWidePrimitive;
+          const RayPiece& pc = pieces[k];
+          const float t = pieceCrossing(prims[pc.primitive], pc, r);
+          if (t == kInf || t > best) continue;  // a miss, or past the best (maxT may be infinite)
+          if (t == best && winner != kNoPrimitive &&
+              (pieces[winner].primitive < pc.primitive ||
+               (pieces[winner].primitive == pc.primitive && winner < k)))
+            continue;
+          best = t;
+          winner = k;
+          if (any) return winner;
+          continue;
+        }
+        int j = count++;  // insertion by entry, nearest first
+        for (; j > 0 && next[j - 1].t > tn[lane]; --j) next[j] = next[j - 1];
+        next[j] = {child, tn[lane]};
+      }
+      if (count > 0) {
+        for (int i = count - 1; i >= 1; --i) stack[top++] = next[i];
+        node = next[0].node;
+        tnode = next[0].t;
+        continue;
+      }
+    }
+    if (top == 0) break;
+    --top;
+    node = stack[top].node;
+    tnode = stack[top].t;
+  }
+  return winner;
+}
+
+// Whether the ray takes the piece walk: the shape has pieces and the origin is outside its bounds
+// (by a boundary tolerance, so that rounding cannot put it inside the solid).
+inline bool usesPieces(const Shape& shape, const PreparedRay& r) {
+  return !shape.pieceNodes().empty() && outsideBox(shape.bounds(), r.o, shape.boundaryTolerance());
+}
+
 std::optional<RayHit> castPrepared(const Shape& shape, const PreparedRay& r) {
   if (!r.valid) return std::nullopt;
+  if (usesPieces(shape, r)) {
+    float t;
+    const uint32_t k = piecesFirstHit(shape, r, false, t);
+    if (k == kNoPrimitive) return std::nullopt;
+    const RayPiece& pc = shape.rayPieces()[k];
+    const Primitive& prim = shape.primitives()[pc.primitive];
+    RayHit h;
+    h.distance = t;
+    h.point = r.o + t * r.d;
+    h.normal = pieceHitNormal(prim, pc, h.point);
+    h.primitive = pc.primitive;
+    h.exit = false;
+    return h;
+  }
   float best;
   uint8_t piece = 0;
   bool inside;
@@ -1056,6 +1208,10 @@ std::optional<RayHit> castPrepared(const Shape& shape, const PreparedRay& r) {
 
 bool anyPrepared(const Shape& shape, const PreparedRay& r) {
   if (!r.valid) return false;
+  if (usesPieces(shape, r)) {
+    float t;
+    return piecesFirstHit(shape, r, true, t) != kNoPrimitive;
+  }
   float best;
   uint8_t piece = 0;
   bool inside;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <set>
 
 #include <glm/geometric.hpp>
 
@@ -115,6 +116,76 @@ WedgeRay makeWedgeRay(const Primitive& prim) {
   return w;
 }
 
+// Each wide node takes the binary subtree's nodes nearest its top: starting from the binary node's
+// two children (or a leaf's items), the child with the largest surface area is opened in place of
+// itself until eight are reached or only primitives are left (the SAH order of Wald et al. 2008).
+// A child that stays a binary node becomes a wide node of its own.
+void collapseToWide(const Bvh& bvh, std::vector<WideNode>& wide) {
+  const auto& nodes = bvh.nodes();
+  wide.clear();
+  if (nodes.empty()) return;
+  struct Pending {
+    uint32_t binary;  // binary node to collapse
+    uint32_t wide;    // wide node to fill
+  };
+  // A child while a node is collected: a binary node, or item slot k (items()[k]).
+  struct Child {
+    bool item;
+    uint32_t index;
+  };
+  auto open = [&](uint32_t b, std::vector<Child>& out) {
+    const Bvh::Node& n = nodes[b];
+    if (n.leaf()) {
+      for (uint32_t k = n.offset; k < n.offset + n.count; ++k) out.push_back({true, k});
+    } else {
+      out.push_back({false, b + 1});
+      out.push_back({false, n.offset});
+    }
+  };
+  std::vector<Pending> work{{0, 0}};
+  wide.emplace_back();
+  std::vector<Child> children;
+  while (!work.empty()) {
+    const Pending p = work.back();
+    work.pop_back();
+    children.clear();
+    open(p.binary, children);
+    for (;;) {
+      int pick = -1;
+      float area = -1.0f;
+      for (size_t i = 0; i < children.size(); ++i) {
+        if (children[i].item) continue;
+        const Bvh::Node& n = nodes[children[i].index];
+        const size_t grows = n.leaf() ? n.count : 2;
+        if (children.size() - 1 + grows > 8) continue;
+        if (n.box.surfaceArea() > area) area = n.box.surfaceArea(), pick = int(i);
+      }
+      if (pick < 0) break;
+      const uint32_t b = children[size_t(pick)].index;
+      children.erase(children.begin() + pick);
+      open(b, children);
+    }
+    // Each child's box into its lane (a new wide node for a child that stays a binary node).
+    WideNode w;
+    for (int a = 0; a < 3; ++a)
+      for (int l = 0; l < 8; ++l) w.lo[a][l] = INFINITY, w.hi[a][l] = -INFINITY;
+    w.count = uint32_t(children.size());
+    for (size_t l = 0; l < children.size(); ++l) {
+      const Child& c = children[l];
+      const Aabb box = c.item ? bvh.itemBoxes()[c.index] : nodes[c.index].box;
+      for (int a = 0; a < 3; ++a) w.lo[a][l] = box.min[a], w.hi[a][l] = box.max[a];
+      if (c.item) {
+        w.child[l] = kWidePrimitive | bvh.items()[c.index];
+      } else {
+        w.child[l] = uint32_t(wide.size());
+        work.push_back({c.index, uint32_t(wide.size())});
+        wide.emplace_back();
+      }
+    }
+    wide[p.wide] = w;
+  }
+}
+
 }  // namespace
 
 // The hot query paths ask GCC and Clang to inline everything they call (flatten): the primitive
@@ -178,79 +249,95 @@ Shape::Shape(const SphereMesh& input, const ShapeSettings& settings) {
   for (const Primitive& p : primitives_) rayBounds_.push_back(makeRayBound(p, pad.x));
   wedgeRays_.reserve(primitives_.size());
   for (const Primitive& p : primitives_) wedgeRays_.push_back(makeWedgeRay(p));
-  if (settings.rayTraversal == RayTraversal::Wide) buildWideBvh();
+  if (settings.rayTraversal == RayTraversal::Wide) collapseToWide(bvh_, wideNodes_);
   tolerance_ = 4e-6f * scale;
   if (settings.candidateGrid) buildGrid();
+  if (settings.rayPieces) buildRayPieces();
 }
 
-// Each wide node takes the binary subtree's nodes nearest its top: starting from the binary node's
-// two children (or a leaf's items), the child with the largest surface area is opened in place of
-// itself until eight are reached or only primitives are left (the SAH order of Wald et al. 2008).
-// A child that stays a binary node becomes a wide node of its own.
-void Shape::buildWideBvh() {
-  const auto& nodes = bvh_.nodes();
-  wideNodes_.clear();
-  if (nodes.empty()) return;
-  struct Pending {
-    uint32_t binary;  // binary node to collapse
-    uint32_t wide;    // wide node to fill
+// The union's boundary lies on its primitives' boundaries, and each primitive's boundary on its
+// corner spheres, its edge cones' lateral surfaces and (a wedge with tangent planes) its two
+// tangent triangles (raycast.cpp's header). Primitives sharing a sphere or an edge share those
+// pieces: each is listed once, for the lowest-index primitive that has it (same floats, so exact
+// keys). A piece strictly inside another primitive (with the boundary tolerance to spare) holds no
+// boundary point and is left out: a convex primitive holds a sphere when it holds its centre
+// deeper than the radius, an edge cone when it holds both end spheres, and a triangle when it holds
+// its corners.
+void Shape::buildRayPieces() {
+  pieces_.clear();
+  struct Key {
+    float v[8];
+    bool operator<(const Key& o) const {
+      return std::lexicographical_compare(v, v + 8, o.v, o.v + 8);
+    }
   };
-  // A child while a node is collected: a binary node, or item slot k (items()[k]).
-  struct Child {
-    bool item;
-    uint32_t index;
+  auto sphereKey = [](const Sphere& a) {
+    return Key{{a.center.x, a.center.y, a.center.z, a.radius, 0.0f, 0.0f, 0.0f, 0.0f}};
   };
-  auto open = [&](uint32_t b, std::vector<Child>& out) {
-    const Bvh::Node& n = nodes[b];
-    if (n.leaf()) {
-      for (uint32_t k = n.offset; k < n.offset + n.count; ++k) out.push_back({true, k});
+  std::set<Key> seen;
+  std::vector<Aabb> boxes;
+  const float pad = 0.1f * tolerance_, deep = -tolerance_;
+  // (The bounding sphere first: it holds whatever its primitive holds, and rules most out.)
+  auto within = [&](glm::vec3 c, float r, uint32_t q) {
+    const Sphere& bs = primitives_[q].boundingSphere;
+    return glm::length(c - bs.center) + r < bs.radius;
+  };
+  auto holds = [&](const Sphere& a, uint32_t q) {
+    return within(a.center, a.radius, q) &&
+           spheremesh::signedDistance(primitives_[q], a.center) + a.radius < deep;
+  };
+  auto add = [&](uint32_t i, RayPieceKind kind, uint8_t index, const Sphere* a, const Sphere* b,
+                 const glm::vec3* tri) {
+    Key key{};
+    Aabb box;
+    if (tri) {
+      box = {tri[0], tri[0]};
+      box.grow(Aabb{tri[1], tri[1]});
+      box.grow(Aabb{tri[2], tri[2]});
+      key = {{float(i), float(index), 1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f}};  // never shared
     } else {
-      out.push_back({false, b + 1});
-      out.push_back({false, n.offset});
+      box = {a->center - glm::vec3(a->radius), a->center + glm::vec3(a->radius)};
+      key = sphereKey(*a);
+      if (b) {
+        box.grow({b->center - glm::vec3(b->radius), b->center + glm::vec3(b->radius)});
+        Key kb = sphereKey(*b);
+        if (kb < key) std::swap(key, kb);
+        std::copy(kb.v, kb.v + 4, key.v + 4);
+      }
     }
+    if (!seen.insert(key).second) return;
+    bool inside = false;
+    bvh_.queryBox(box, [&](uint32_t q) {
+      if (tri)
+        inside = std::all_of(tri, tri + 3, [&](glm::vec3 x) {
+          return within(x, 0.0f, q) && spheremesh::signedDistance(primitives_[q], x) < deep;
+        });
+      else
+        inside = holds(*a, q) && (!b || holds(*b, q));
+      return !inside;
+    });
+    if (inside) return;
+    pieces_.push_back({i, kind, index});
+    boxes.push_back({box.min - glm::vec3(pad), box.max + glm::vec3(pad)});
   };
-  std::vector<Pending> work{{0, 0}};
-  wideNodes_.emplace_back();
-  std::vector<Child> children;
-  while (!work.empty()) {
-    const Pending p = work.back();
-    work.pop_back();
-    children.clear();
-    open(p.binary, children);
-    for (;;) {
-      int pick = -1;
-      float area = -1.0f;
-      for (size_t i = 0; i < children.size(); ++i) {
-        if (children[i].item) continue;
-        const Bvh::Node& n = nodes[children[i].index];
-        const size_t grows = n.leaf() ? n.count : 2;
-        if (children.size() - 1 + grows > 8) continue;
-        if (n.box.surfaceArea() > area) area = n.box.surfaceArea(), pick = int(i);
+  for (uint32_t i = 0; i < primitives_.size(); ++i) {
+    const Primitive& p = primitives_[i];
+    for (uint8_t k = 0; k < p.cornerCount; ++k)
+      add(i, RayPieceKind::Sphere, k, &p.corners[k], nullptr, nullptr);
+    const uint8_t cones = p.kind == PrimitiveKind::Wedge ? 3 : p.kind == PrimitiveKind::RoundCone;
+    for (uint8_t k = 0; k < cones; ++k)
+      if (p.cones[k].length > 0.0f)
+        add(i, RayPieceKind::Lateral, k, &p.corners[k], &p.corners[(k + 1) % p.cornerCount],
+            nullptr);
+    if (p.kind == PrimitiveKind::Wedge && p.hasTangentPlanes)
+      for (uint8_t f = 0; f < 2; ++f) {
+        const glm::vec3 n = f == 0 ? p.nPlus : p.nMinus;
+        glm::vec3 tri[3];  // formed as raycast.cpp forms the tangent triangle
+        for (int k = 0; k < 3; ++k) tri[k] = p.corners[k].center + p.corners[k].radius * n;
+        add(i, RayPieceKind::Face, f, nullptr, nullptr, tri);
       }
-      if (pick < 0) break;
-      const uint32_t b = children[size_t(pick)].index;
-      children.erase(children.begin() + pick);
-      open(b, children);
-    }
-    // Each child's box into its lane (a new wide node for a child that stays a binary node).
-    WideNode w;
-    for (int a = 0; a < 3; ++a)
-      for (int l = 0; l < 8; ++l) w.lo[a][l] = INFINITY, w.hi[a][l] = -INFINITY;
-    w.count = uint32_t(children.size());
-    for (size_t l = 0; l < children.size(); ++l) {
-      const Child& c = children[l];
-      const Aabb box = c.item ? bvh_.itemBoxes()[c.index] : nodes[c.index].box;
-      for (int a = 0; a < 3; ++a) w.lo[a][l] = box.min[a], w.hi[a][l] = box.max[a];
-      if (c.item) {
-        w.child[l] = kWidePrimitive | bvh_.items()[c.index];
-      } else {
-        w.child[l] = uint32_t(wideNodes_.size());
-        work.push_back({c.index, uint32_t(wideNodes_.size())});
-        wideNodes_.emplace_back();
-      }
-    }
-    wideNodes_[p.wide] = w;
   }
+  collapseToWide(Bvh::build(boxes, {.maxLeafSize = 2}), pieceNodes_);
 }
 
 namespace {

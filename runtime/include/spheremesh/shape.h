@@ -65,6 +65,22 @@ struct alignas(16) WedgeRay {
   bool used = false;               ///< Whether ray casts use this entry.
 };
 
+/// What a RayPiece is.
+enum class RayPieceKind : uint8_t {
+  Sphere,   ///< A corner sphere (or a sphere primitive): index is the corner.
+  Lateral,  ///< The lateral surface of an edge cone between its tangent circles: index is the cone.
+  Face,     ///< A wedge's tangent triangle: index 0 on n+, 1 on n-.
+};
+
+/// One piece of a shape's boundary for first hits from outside (Shape::rayPieces()): the union's
+/// boundary lies on these pieces, so the earliest crossing of any piece from an origin outside the
+/// solid is the entry. Its geometry is read from its primitive.
+struct RayPiece {
+  uint32_t primitive = 0;                    ///< The lowest-index primitive it belongs to.
+  RayPieceKind kind = RayPieceKind::Sphere;  ///< Sphere, lateral surface or tangent triangle.
+  uint8_t index = 0;                         ///< Which corner, cone or face of the primitive.
+};
+
 /// A node of the eight-wide BVH that ray casts walk: up to eight children's boxes coordinate by
 /// coordinate (tested eight at a time with AVX, four with SSE2), each child a node or a primitive.
 /// Collapsed from the binary BVH (Wald et al. 2008, "Getting rid of packets"; Embree's BVH8), so
@@ -97,6 +113,14 @@ struct ShapeSettings {
   /// thousands of queries or more; leave it off for one rebuilt often (a deforming collider
   /// rebuilt every step). Answers are the same either way.
   bool candidateGrid = false;
+  /// Also list the boundary pieces (rayPieces()) that first hits from outside the shape's bounds
+  /// walk instead of the primitives: each corner sphere, edge cone and tangent triangle once,
+  /// however many primitives share it, without those strictly inside another primitive. On the
+  /// builder's overlapping proxies about half the instructions a ray; the answers agree with the
+  /// per-primitive walk's to float rounding (about 1e-6 of the shape's size), not bit for bit.
+  /// Costs build time (about 0.8 ms for a 91-primitive proxy, 10x the rest of the build): leave
+  /// it off for a shape rebuilt often. Off, every ray takes the per-primitive walk.
+  bool rayPieces = true;
 };
 
 /// A sphere-mesh compiled for queries. Primitives are, in order: every sphere in no element (by
@@ -138,6 +162,10 @@ class Shape {
   const std::vector<WedgeRay>& wedgeRays() const { return wedgeRays_; }
   /// The eight-wide BVH of the ray casts, root first (empty with RayTraversal::Binary).
   const std::vector<WideNode>& wideNodes() const { return wideNodes_; }
+  /// The boundary pieces of first hits from outside (empty unless ShapeSettings::rayPieces).
+  const std::vector<RayPiece>& rayPieces() const { return pieces_; }
+  /// The eight-wide BVH over rayPieces(), root first (lanes with kWidePrimitive hold a piece).
+  const std::vector<WideNode>& pieceNodes() const { return pieceNodes_; }
   /// True when the candidate grid was built (asked for, and the shape is small enough).
   bool hasCandidateGrid() const { return !cellStart_.empty(); }
   /// Bounds of the solid.
@@ -159,8 +187,8 @@ class Shape {
   float nearest(glm::vec3 p, uint32_t* winner) const;
   // Builds the candidate grid (small shapes only; see shape.cpp).
   void buildGrid();
-  // Collapses bvh_ into wideNodes_.
-  void buildWideBvh();
+  // Lists the boundary pieces and their eight-wide BVH (see ShapeSettings::rayPieces).
+  void buildRayPieces();
   // Signed distance of primitive i, or infinity when its bounding sphere shows it cannot beat
   // best.
   float boundedDistance(uint32_t i, glm::vec3 p, float best) const;
@@ -172,6 +200,8 @@ class Shape {
   std::vector<RayBound> rayBounds_;
   std::vector<WedgeRay> wedgeRays_;
   std::vector<WideNode> wideNodes_;
+  std::vector<RayPiece> pieces_;
+  std::vector<WideNode> pieceNodes_;
   Aabb bounds_;
   float tolerance_ = 0.0f;
 
