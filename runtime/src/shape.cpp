@@ -299,7 +299,27 @@ void Shape::buildRayPieces() {
       box = {a->center - glm::vec3(a->radius), a->center + glm::vec3(a->radius)};
       key = sphereKey(*a);
       if (b) {
-        box.grow({b->center - glm::vec3(b->radius), b->center + glm::vec3(b->radius)});
+        // The lateral surface is the frustum between the two tangent circles: its box is the
+        // two discs' boxes (a disc of radius rho about axis u reaches rho sqrt(1 - u_i^2) along
+        // axis i), much tighter than the spheres' on a slanted cone; grown by the band's seam
+        // tolerance, which lets crossings up to eps past the circles along the axis count (eps / c
+        // along the slanted surface). A nearly flat cone (c small) keeps the spheres' box.
+        const glm::vec3 e = b->center - a->center;
+        const float len = glm::length(e), sl = (b->radius - a->radius) / len;
+        const float c = std::sqrt(std::max(0.0f, 1.0f - sl * sl));
+        if (c > 1e-2f) {
+          const glm::vec3 u = e / len;
+          const glm::vec3 reach =
+              glm::sqrt(glm::max(glm::vec3(0.0f), glm::vec3(1.0f) - u * u)) + glm::vec3(1e-6f);
+          const float eps = 2e-5f * (len + a->radius + b->radius) / c;
+          const glm::vec3 m0 = a->center - sl * a->radius * u;
+          const glm::vec3 m1 = b->center - sl * b->radius * u;
+          box = {m0 - c * a->radius * reach, m0 + c * a->radius * reach};
+          box.grow({m1 - c * b->radius * reach, m1 + c * b->radius * reach});
+          box = {box.min - glm::vec3(eps), box.max + glm::vec3(eps)};
+        } else {
+          box.grow({b->center - glm::vec3(b->radius), b->center + glm::vec3(b->radius)});
+        }
         Key kb = sphereKey(*b);
         if (kb < key) std::swap(key, kb);
         std::copy(kb.v, kb.v + 4, key.v + 4);
