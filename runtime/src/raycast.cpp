@@ -103,8 +103,41 @@ inline bool sphereRoots(glm::vec3 c, float r, glm::vec3 o, glm::vec3 d, float& t
 }
 
 // Crossings of the line o + t d with the boundary of round cone @p i of a primitive.
-// With kCaps false, only the lateral crossings (a ray piece: the caps are pieces of their own).
-template <bool kCaps = true>
+// The lateral cone c^2 y^2 = (r0 + s x)^2 of a round cone (start centre @p c0, unit @p axis,
+// start radius @p r0, slope @p s = dr / L, @p c2 = 1 - s^2) against the line o + t d, with x the
+// axial and y the radial coordinate relative to c0: both roots, whether each exists and lies in
+// the band [bandLo, bandHi], and the terms the cap tests need. Shared by coneCrossings() and the
+// ray pieces, so both give the same roots bit for bit.
+struct LateralRoots {
+  float x0, dx, g, C;  // origin's axial coordinate, direction's, r0 + s x0, the constant term
+  float l0 = 0.0f, l1 = 0.0f, x0l = 0.0f, x1l = 0.0f;  // the roots and their axial coordinates
+  bool real = false, has0 = false, has1 = false, in0 = false, in1 = false;
+};
+
+inline LateralRoots lateralRoots(glm::vec3 c0, glm::vec3 axis, float r0, float s, float c2,
+                                 float bandLo, float bandHi, glm::vec3 o, glm::vec3 d) {
+  LateralRoots L;
+  const glm::vec3 q0 = o - c0;
+  L.x0 = glm::dot(q0, axis), L.dx = glm::dot(d, axis);
+  // y^2 = |qp + t dp|^2 (radial parts): A t^2 + 2 B t + C.
+  const glm::vec3 qp = q0 - L.x0 * axis, dp = d - L.dx * axis;
+  L.g = r0 + s * L.x0;
+  const float A = c2 * glm::dot(dp, dp) - s * s * L.dx * L.dx;
+  const float B = c2 * glm::dot(qp, dp) - s * L.dx * L.g;
+  L.C = c2 * glm::dot(qp, qp) - L.g * L.g;
+  const float disc = B * B - A * L.C;
+  if (!(disc >= 0.0f)) return L;
+  L.real = true;
+  // Stable roots (Numerical Recipes 5.6): q = -(B + sign(B) sqrt(disc)), t = q / A and C / q.
+  const float q = -(B + std::copysign(std::sqrt(disc), B));
+  L.has0 = A != 0.0f, L.has1 = q != 0.0f;
+  L.l0 = L.has0 ? q / A : 0.0f, L.l1 = L.has1 ? L.C / q : 0.0f;
+  L.x0l = L.x0 + L.l0 * L.dx, L.x1l = L.x0 + L.l1 * L.dx;
+  L.in0 = L.has0 && L.x0l >= bandLo && L.x0l <= bandHi;
+  L.in1 = L.has1 && L.x1l >= bandLo && L.x1l <= bandHi;
+  return L;
+}
+
 inline void coneCrossings(const RoundConeData& k, uint8_t i, glm::vec3 o, glm::vec3 d,
                           Crossings& out) {
   float t0, t1;
@@ -114,50 +147,35 @@ inline void coneCrossings(const RoundConeData& k, uint8_t i, glm::vec3 o, glm::v
   }
   const float s = k.dr * k.invLength, c2 = 1.0f - s * s;
   const float r1 = k.r0 + k.dr;
-  const glm::vec3 q0 = o - k.c0;
-  const float x0 = glm::dot(q0, k.axis), dx = glm::dot(d, k.axis);
   const float lo = -s * k.r0, hi = k.length - s * r1;
   // Seam tolerance: a crossing this close to a tangent circle counts for both neighbouring
   // pieces, so rounding cannot drop a hit that falls exactly on the seam (the pieces meet
   // tangentially there, so the parameter error this admits is second order).
   const float eps = 1e-5f * (k.length + k.r0 + r1);
-  // Lateral cone c^2 y^2 = (r0 + s x)^2 with y^2 = |qp + t dp|^2 (radial parts): A t^2 + 2 B t + C.
-  const glm::vec3 qp = q0 - x0 * k.axis, dp = d - dx * k.axis;
-  const float g = k.r0 + s * x0;
-  const float A = c2 * glm::dot(dp, dp) - s * s * dx * dx;
-  const float B = c2 * glm::dot(qp, dp) - s * dx * g;
-  const float C = c2 * glm::dot(qp, qp) - g * g;
-  const float disc = B * B - A * C;
+  const LateralRoots L = lateralRoots(k.c0, k.axis, k.r0, s, c2, lo - eps, hi + eps, o, d);
   // The round cone lies in the convex solid K = {c y <= r0 + s x} of its lateral cone (both cap
   // spheres touch the cone from inside). A line that never crosses K's surface (no root on the
   // right nappe, r0 + s x >= 0) and does not start in it misses K, hence the round cone too.
   bool crossesK = false;
-  if (disc >= 0.0f) {
-    // Stable roots (Numerical Recipes 5.6): q = -(B + sign(B) sqrt(disc)), t = q / A and C / q.
-    const float q = -(B + std::copysign(std::sqrt(disc), B));
-    const bool has0 = A != 0.0f, has1 = q != 0.0f;
-    const float l0 = has0 ? q / A : 0.0f, l1 = has1 ? C / q : 0.0f;
-    const float x0l = x0 + l0 * dx, x1l = x0 + l1 * dx;
-    const bool in0 = has0 && x0l >= lo - eps && x0l <= hi + eps;
-    const bool in1 = has1 && x1l >= lo - eps && x1l <= hi + eps;
+  if (L.real) {
     // Two lateral crossings inside the band are K's, and so the round cone's, entry and exit.
-    if (in0 && in1) {
-      out.add(l0, kLateral + i), out.add(l1, kLateral + i);
+    if (L.in0 && L.in1) {
+      out.add(L.l0, kLateral + i), out.add(L.l1, kLateral + i);
       return;
     }
-    if (in0) out.add(l0, kLateral + i);
-    if (in1) out.add(l1, kLateral + i);
-    crossesK = (has0 && k.r0 + s * x0l >= -eps) || (has1 && k.r0 + s * x1l >= -eps);
+    if (L.in0) out.add(L.l0, kLateral + i);
+    if (L.in1) out.add(L.l1, kLateral + i);
+    crossesK = (L.has0 && k.r0 + s * L.x0l >= -eps) || (L.has1 && k.r0 + s * L.x1l >= -eps);
   }
   // Not crossing K: the line is all in K or all out; out when its point at t = 0 is (c y0 > g).
-  if (!kCaps || (!crossesK && (g < 0.0f || C > 0.0f))) return;
+  if (!crossesK && (L.g < 0.0f || L.C > 0.0f)) return;
   if (sphereRoots(k.c0, k.r0, o, d, t0, t1)) {
-    if (x0 + t0 * dx <= lo + eps) out.add(t0, kCap0 + i);
-    if (x0 + t1 * dx <= lo + eps) out.add(t1, kCap0 + i);
+    if (L.x0 + t0 * L.dx <= lo + eps) out.add(t0, kCap0 + i);
+    if (L.x0 + t1 * L.dx <= lo + eps) out.add(t1, kCap0 + i);
   }
   if (sphereRoots(k.c0 + k.length * k.axis, r1, o, d, t0, t1)) {
-    if (x0 + t0 * dx >= hi - eps) out.add(t0, kCap1 + i);
-    if (x0 + t1 * dx >= hi - eps) out.add(t1, kCap1 + i);
+    if (L.x0 + t0 * L.dx >= hi - eps) out.add(t0, kCap1 + i);
+    if (L.x0 + t1 * L.dx >= hi - eps) out.add(t1, kCap1 + i);
   }
 }
 
@@ -1064,32 +1082,32 @@ inline bool outsideBox(const Aabb& box, glm::vec3 o, float margin) {
 }
 
 // The earliest crossing at t >= 0 of piece @p pc by the ray, or infinity.
-inline float pieceCrossing(const Primitive& prim, const RayPiece& pc, const PreparedRay& r) {
+inline float pieceCrossing(const RayPiece& pc, const PreparedRay& r) {
   // The primitive's bounding sphere first, as exactInterval()'s callers test it: a piece lies in
   // it, and the closed forms never see a line far from the primitive (whose quadratics can
-  // overflow at large scales).
-  SphereBound sb;
-  if (!boundingInterval(prim, r.o, r.d, sb) || sb.shift + sb.half < 0.0f) return kInf;
-  const float shift = sb.shift;
+  // overflow at large scales). Its shift is theirs, so the crossings are theirs.
+  const float shift = glm::dot(pc.bound.center - r.o, r.d);
+  const glm::vec3 off = r.o + shift * r.d - pc.bound.center;
+  const float h = pc.bound.radius * pc.bound.radius - glm::dot(off, off);
+  if (h < 0.0f || shift + std::sqrt(h) < 0.0f) return kInf;
   const glm::vec3 o = r.o + shift * r.d;
   Crossings x;
   switch (pc.kind) {
     case RayPieceKind::Sphere: {
       float t0, t1;
-      const Sphere& s = prim.corners[pc.index];
-      if (sphereRoots(s.center, s.radius, o, r.d, t0, t1)) x.add(t0, 0), x.add(t1, 0);
+      if (sphereRoots(pc.a, pc.r, o, r.d, t0, t1)) x.add(t0, 0), x.add(t1, 0);
       break;
     }
-    case RayPieceKind::Lateral:
-      coneCrossings<false>(prim.cones[pc.index], pc.index, o, r.d, x);
-      break;
-    case RayPieceKind::Face: {
-      const glm::vec3& n = pc.index == 0 ? prim.nPlus : prim.nMinus;
-      triangleCrossing(prim.corners[0].center + prim.corners[0].radius * n,
-                       prim.corners[1].center + prim.corners[1].radius * n,
-                       prim.corners[2].center + prim.corners[2].radius * n, n, o, r.d, 0, x);
+    case RayPieceKind::Lateral: {
+      const LateralRoots L =
+          lateralRoots(pc.a, pc.u, pc.r, pc.s, pc.c2, pc.bandLo, pc.bandHi, o, r.d);
+      if (L.in0) x.add(L.l0, 0);
+      if (L.in1) x.add(L.l1, 0);
       break;
     }
+    case RayPieceKind::Face:
+      triangleCrossing(pc.a, pc.u, pc.v, pc.n, o, r.d, 0, x);
+      break;
   }
   if (!x.any()) return kInf;
   // Both crossings behind the origin, or (the origin outside) the later one ahead.
@@ -1120,7 +1138,6 @@ glm::vec3 pieceHitNormal(const Primitive& prim, const RayPiece& pc, glm::vec3 p)
 uint32_t piecesFirstHit(const Shape& shape, const PreparedRay& r, bool any, float& best) {
   const std::vector<WideNode>& wide = shape.pieceNodes();
   const std::vector<RayPiece>& pieces = shape.rayPieces();
-  const std::vector<Primitive>& prims = shape.primitives();
   uint32_t winner = kNoPrimitive;
   best = r.maxT;
   struct Entry {
@@ -1145,7 +1162,7 @@ uint32_t piecesFirstHit(const Shape& shape, const PreparedRay& r, bool any, floa
           if (tn[lane] > best) continue;
           const uint32_t k = child & ~kWidePrimitive;
           const RayPiece& pc = pieces[k];
-          const float t = pieceCrossing(prims[pc.primitive], pc, r);
+          const float t = pieceCrossing(pc, r);
           if (t == kInf || t > best) continue;  // a miss, or past the best (maxT may be infinite)
           if (t == best && winner != kNoPrimitive &&
               (pieces[winner].primitive < pc.primitive ||

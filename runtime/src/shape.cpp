@@ -337,7 +337,22 @@ void Shape::buildRayPieces() {
       return !inside;
     });
     if (inside) return;
-    pieces_.push_back({i, kind, index});
+    RayPiece piece{i, kind, index, primitives_[i].boundingSphere};
+    const Primitive& p = primitives_[i];
+    if (kind == RayPieceKind::Sphere) {
+      piece.a = a->center, piece.r = a->radius;
+    } else if (kind == RayPieceKind::Lateral) {  // as raycast.cpp's coneCrossings() forms them
+      const RoundConeData& k = p.cones[index];
+      piece.s = k.dr * k.invLength, piece.c2 = 1.0f - piece.s * piece.s;
+      const float r1 = k.r0 + k.dr, lo = -piece.s * k.r0, hi = k.length - piece.s * r1;
+      const float eps = 1e-5f * (k.length + k.r0 + r1);
+      piece.a = k.c0, piece.r = k.r0, piece.u = k.axis;
+      piece.bandLo = lo - eps, piece.bandHi = hi + eps;
+    } else {
+      piece.a = tri[0], piece.u = tri[1], piece.v = tri[2];
+      piece.n = index == 0 ? p.nPlus : p.nMinus;
+    }
+    pieces_.push_back(piece);
     boxes.push_back({box.min - glm::vec3(pad), box.max + glm::vec3(pad)});
   };
   for (uint32_t i = 0; i < primitives_.size(); ++i) {

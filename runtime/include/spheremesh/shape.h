@@ -75,10 +75,21 @@ enum class RayPieceKind : uint8_t {
 /// One piece of a shape's boundary for first hits from outside (Shape::rayPieces()): the union's
 /// boundary lies on these pieces, so the earliest crossing of any piece from an origin outside the
 /// solid is the entry. Its geometry is read from its primitive.
+/// The geometry is copied from the primitive, formed as its own ray test forms it, so a piece
+/// gives the crossings the per-primitive test computes.
 struct RayPiece {
   uint32_t primitive = 0;                    ///< The lowest-index primitive it belongs to.
   RayPieceKind kind = RayPieceKind::Sphere;  ///< Sphere, lateral surface or tangent triangle.
   uint8_t index = 0;                         ///< Which corner, cone or face of the primitive.
+  Sphere bound{};                            ///< The primitive's bounding sphere.
+  glm::vec3 a{0.0f};  ///< Sphere: centre; lateral: start centre c0; face: corner 0.
+  float r = 0.0f;     ///< Sphere: radius; lateral: start radius r0.
+  glm::vec3 u{0.0f};  ///< Lateral: unit axis; face: corner 1.
+  float s = 0.0f;     ///< Lateral: slope dr / L.
+  glm::vec3 v{0.0f};  ///< Face: corner 2.
+  float c2 = 0.0f;    ///< Lateral: 1 - s^2.
+  glm::vec3 n{0.0f};  ///< Face: unit normal (n+ or n-).
+  float bandLo = 0.0f, bandHi = 0.0f;  ///< Lateral: its band along the axis, with the seam slack.
 };
 
 /// A node of the eight-wide BVH that ray casts walk: up to eight children's boxes coordinate by
