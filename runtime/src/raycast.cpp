@@ -1083,13 +1083,10 @@ inline bool outsideBox(const Aabb& box, glm::vec3 o, float margin) {
 
 // The earliest crossing at t >= 0 of piece @p pc by the ray, or infinity.
 inline float pieceCrossing(const RayPiece& pc, const PreparedRay& r) {
-  // The primitive's bounding sphere first, as exactInterval()'s callers test it: a piece lies in
-  // it, and the closed forms never see a line far from the primitive (whose quadratics can
-  // overflow at large scales). Its shift is theirs, so the crossings are theirs.
+  // The origin moved next to the primitive's bounding sphere centre, as exactInterval()'s callers
+  // move it, so the crossings are theirs. (No bounding-sphere cull: the piece's box, already met,
+  // is much tighter, and behind the origin it is not met.)
   const float shift = glm::dot(pc.bound.center - r.o, r.d);
-  const glm::vec3 off = r.o + shift * r.d - pc.bound.center;
-  const float h = pc.bound.radius * pc.bound.radius - glm::dot(off, off);
-  if (h < 0.0f || shift + std::sqrt(h) < 0.0f) return kInf;
   const glm::vec3 o = r.o + shift * r.d;
   Crossings x;
   switch (pc.kind) {
