@@ -41,6 +41,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstddef>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -506,6 +507,9 @@ struct PreparedRay {
   glm::vec3 o, d, inv;
   float maxT;
   int nearX, nearY, nearZ;
+  // Per axis, the offsets (in floats from WideNode::lo) of the near and the far box bound of a
+  // wide node's lanes: picked once per ray, so the node test does not branch on the signs.
+  int wideNear[3], wideFar[3];
   bool valid;
 #if defined(__SSE2__)
   __m128 o4, inv4;  // (o, 0) and (inv, 1): the four-wide slab test's operands
@@ -525,6 +529,12 @@ PreparedRay prepare(const Ray& ray) {
   r.nearX = r.inv.x < 0.0f ? 3 : 0;
   r.nearY = r.inv.y < 0.0f ? 4 : 1;
   r.nearZ = r.inv.z < 0.0f ? 5 : 2;
+  static_assert(offsetof(WideNode, hi) == 24 * sizeof(float));
+  for (int a = 0; a < 3; ++a) {
+    const bool flip = r.inv[a] < 0.0f;
+    r.wideNear[a] = 8 * a + (flip ? 24 : 0);
+    r.wideFar[a] = 8 * a + (flip ? 0 : 24);
+  }
   r.maxT = ray.maxDistance;
 #if defined(__SSE2__)
   r.o4 = _mm_setr_ps(r.o.x, r.o.y, r.o.z, 0.0f);
@@ -953,13 +963,11 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
 __attribute__((target("avx"))) unsigned wideSlabAvx(const WideNode& n, const PreparedRay& r,
                                                     float tmax, float* tn) {
   __m256 near = _mm256_setzero_ps(), far = _mm256_set1_ps(tmax);
+  const float* base = &n.lo[0][0];
   for (int a = 0; a < 3; ++a) {
-    const bool flip = r.inv[a] < 0.0f;
     const __m256 o = _mm256_set1_ps(r.o[a]), inv = _mm256_set1_ps(r.inv[a]);
-    const __m256 t0 =
-        _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(flip ? n.hi[a] : n.lo[a]), o), inv);
-    const __m256 t1 =
-        _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(flip ? n.lo[a] : n.hi[a]), o), inv);
+    const __m256 t0 = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(base + r.wideNear[a]), o), inv);
+    const __m256 t1 = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(base + r.wideFar[a]), o), inv);
     near = _mm256_max_ps(near, t0);
     far = _mm256_min_ps(far, t1);
   }
