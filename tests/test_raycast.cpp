@@ -487,6 +487,49 @@ TEST(RaycastShape, PieceWalkMatchesThePrimitiveWalk) {
   EXPECT_LE(normalsApart, hits / 200);  // a hit on a crease between two primitives: either normal
 }
 
+// The grazing rays of OneElementShapeMatchesItsPrimitiveOnGrazingRays (tangent to a random point
+// of a sphere, round cone or wedge, nudged 1e-6 or 2e-6 in or out), cast against shapes with
+// their boundary pieces (the origins lie outside the bounds, so every ray takes the piece walk):
+// the same hit or miss as the primitive's own cast for every nudged ray (only the exactly tangent
+// ones may go either way), and hit points on the boundary.
+TEST(RaycastShape, PieceWalkHitsAndMissesGrazingRaysAsThePrimitiveDoes) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), r(0.05f, 0.6f);
+  int nudged = 0, tangentApart = 0;
+  for (int e = 0; e < 60; ++e) {
+    SphereMesh m;
+    for (int i = 0; i < 3; ++i) m.spheres.push_back({{u(rng), u(rng), u(rng)}, r(rng)});
+    if (e % 3 == 0)
+      m.segments = {{0, 1}};
+    else
+      m.triangles = {{0, 1, 2}};
+    if (e % 3 == 0) m.spheres.pop_back();
+    const Shape shape(m);
+    ASSERT_FALSE(shape.rayPieces().empty());
+    const Primitive& prim = shape.primitives()[0];
+    for (int k = 0; k < 200; ++k) {
+      const ClosestPoint c = closest(prim, 2.0f * glm::vec3(u(rng), u(rng), u(rng)));
+      glm::vec3 t = glm::cross(c.normal, glm::vec3(u(rng), u(rng), u(rng)));
+      if (glm::length(t) < 1e-3f) continue;
+      t = glm::normalize(t);
+      const glm::vec3 p = c.point + (float(k % 5) - 2.0f) * 1e-6f * c.normal;
+      const Ray ray{p - 3.0f * t, t, 6.0f};
+      const auto want = raycast(prim, ray), got = raycast(shape, ray);
+      if (k % 5 == 2) {
+        tangentApart += bool(want) != bool(got);
+        continue;
+      }
+      ++nudged;
+      ASSERT_EQ(bool(got), bool(want)) << e << " " << k;
+      if (got) {
+        EXPECT_LT(std::abs(signedDistance(prim, got->point)), 1e-4f) << e << " " << k;
+      }
+    }
+  }
+  EXPECT_GT(nudged, 9000);
+  EXPECT_LT(tangentApart, 200);  // 58 of about 2400 exactly tangent rays when written
+}
+
 // The pieces are listed once however many primitives share them, and pieces strictly inside
 // another primitive are left out. Two triangles sharing an edge: 4 corner spheres (not 6), 5 edge
 // cones (not 6), 4 tangent triangles; a small sphere deep inside one wedge adds no piece, one
