@@ -567,6 +567,85 @@ TEST(RaycastShape, BoundaryPiecesAreSharedAndEngulfedOnesLeftOut) {
   }
 }
 
+// Degenerate cases of the boundary pieces, each once wrong (a reviewer's reproductions):
+// - a cone to a zero-radius sphere at the origin: its lateral surface's key equalled the other
+//   sphere's, so the surface was dropped and a ray through it missed;
+// - a zero-radius corner at (0, 0, 1): a face's key equalled that sphere's and the face was
+// dropped;
+// - an edge whose length squares to zero in float: the piece box divided 0 by 0;
+// - rays passing 1e-5 to 3e-4 clear of a zero-radius or 1e-3-thick segment, or aimed at a flat
+//   triangle (zero-radius corners) just inside an edge: the lateral discriminant B^2 - A C
+//   cancelled and gave crossings off the solid (61% of the clear rays hit, up to 4e-4 off the
+//   boundary).
+TEST(RaycastShape, BoundaryPiecesOfDegenerateElements) {
+  auto lateral = [](const Shape& s) {
+    return std::count_if(s.rayPieces().begin(), s.rayPieces().end(),
+                         [](const RayPiece& p) { return p.kind == RayPieceKind::Lateral; });
+  };
+  SphereMesh cone;
+  cone.spheres = {{{-1, 0, 0}, 0.5f}, {{0, 0, 0}, 0.0f}};
+  cone.segments = {{0, 1}};
+  const Shape pointed(cone), pointedWalk(cone, {.rayPieces = false});
+  EXPECT_EQ(lateral(pointed), 1);
+  const Ray down{{-0.3f, 5.0f, 0.0f}, {0, -1, 0}, 100.0f};
+  ASSERT_TRUE(raycast(pointed, down));
+  EXPECT_NEAR(raycast(pointed, down)->distance, raycast(pointedWalk, down)->distance, 1e-6f);
+  EXPECT_TRUE(raycastAny(pointed, down));
+
+  SphereMesh tri;
+  tri.spheres = {{{0, 0, 1}, 0.0f}, {{2, 0, 1}, 0.5f}, {{0, 2, 1}, 0.5f}};
+  tri.triangles = {{0, 1, 2}};
+  const Shape face(tri), faceWalk(tri, {.rayPieces = false});
+  EXPECT_EQ(std::count_if(face.rayPieces().begin(), face.rayPieces().end(),
+                          [](const RayPiece& p) { return p.kind == RayPieceKind::Face; }),
+            2);
+  const Primitive& w = face.primitives()[0];
+  glm::vec3 c(0.0f);
+  for (const Sphere& k : w.corners) c += (k.center + k.radius * w.nPlus) / 3.0f;
+  const Ray headOn{c + 5.0f * w.nPlus, -w.nPlus, 100.0f};
+  ASSERT_TRUE(raycast(face, headOn));
+  EXPECT_NEAR(raycast(face, headOn)->distance, 5.0f, 1e-5f);
+  EXPECT_EQ(raycast(face, headOn)->normal, raycast(faceWalk, headOn)->normal);
+
+  SphereMesh tiny;
+  tiny.spheres = {{{0, 0, 0}, 1e-3f}, {{1e-24f, 0, 0}, 1e-3f}, {{0, 1, 0}, 0.5f}};
+  tiny.segments = {{0, 1}};
+  const Shape tinyShape(tiny);  // traps a NaN if the box divides by the zero length
+  EXPECT_TRUE(raycast(tinyShape, Ray{{0, 0, 5}, {0, 0, -1}, 10}));
+
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), v(0.0f, 1.0f);
+  for (float r : {0.0f, 1e-3f}) {
+    SphereMesh rod;
+    rod.spheres = {{{-1, 0, 0}, r}, {{1, 0, 0}, r}};
+    rod.segments = {{0, 1}};
+    const Shape shape(rod);
+    for (float gap : {1e-5f, 3e-5f, 1e-4f, 3e-4f})
+      for (int k = 0; k < 500; ++k) {
+        const float angle = 3.14159265f * u(rng);
+        const glm::vec3 radial(0.0f, std::cos(angle), std::sin(angle));
+        const glm::vec3 p = glm::vec3(0.9f, 0.0f, 0.0f) + (r + gap) * radial;
+        const glm::vec3 d = glm::normalize(glm::cross(radial, glm::vec3(1, 0, 0)) +
+                                           0.7f * u(rng) * glm::vec3(1, 0, 0));
+        EXPECT_FALSE(raycast(shape, Ray{p - 3.0f * d, d, 6.0f})) << r << " " << gap << " " << k;
+      }
+  }
+  SphereMesh flat;
+  flat.spheres = {{{0, 0, 0}, 0.0f}, {{2, 0, 0}, 0.0f}, {{0, 2, 0}, 0.0f}};
+  flat.triangles = {{0, 1, 2}};
+  const Shape flatShape(flat), flatWalk(flat, {.rayPieces = false});
+  for (int k = 0; k < 5000; ++k) {
+    const glm::vec3 target(0.2f + 1.5f * v(rng), 1e-4f * v(rng), 0.0f);
+    const glm::vec3 d = glm::normalize(glm::vec3(u(rng), u(rng), -0.2f - v(rng)));
+    const Ray ray{target - 3.0f * d, d, 6.0f};
+    const auto got = raycast(flatShape, ray), want = raycast(flatWalk, ray);
+    ASSERT_EQ(bool(got), bool(want)) << k;
+    if (got) {
+      EXPECT_NEAR(got->distance, want->distance, 1e-5f) << k;
+    }
+  }
+}
+
 // A shape's first hit on a wedge solves the three edge cones four-wide (raycast.cpp,
 // coneEntries); a single primitive's cast solves them one by one. Both must agree bit for bit, the
 // reported piece (hence the normal) included, on the wedges builders make: slender (two corners

@@ -126,7 +126,12 @@ inline LateralRoots lateralRoots(glm::vec3 c0, glm::vec3 axis, float r0, float s
   const float A = c2 * glm::dot(dp, dp) - s * s * L.dx * L.dx;
   const float B = c2 * glm::dot(qp, dp) - s * L.dx * L.g;
   L.C = c2 * glm::dot(qp, qp) - L.g * L.g;
-  const float disc = B * B - A * L.C;
+  // disc = B^2 - A C, expanded (Lagrange's identity) into c^2 (|g dp - s dx qp|^2 - c^2 |qp x
+  // dp|^2): B^2 and A C cancel to about 1e-7 of |qp|^2 in float, which made rays passing within
+  // about 3e-4 of the size of a thin or zero-radius edge cross it; the cross product keeps the
+  // error at about 1e-7 of |qp| in the ray's distance from the axis.
+  const glm::vec3 w = L.g * dp - s * L.dx * qp, x = glm::cross(qp, dp);
+  const float disc = c2 * (glm::dot(w, w) - c2 * glm::dot(x, x));
   if (!(disc >= 0.0f)) return L;
   L.real = true;
   // Stable roots (Numerical Recipes 5.6): q = -(B + sign(B) sqrt(disc)), t = q / A and C / q.
@@ -219,7 +224,16 @@ inline void coneEntries(const Primitive& prim, const WedgeRay& w, glm::vec3 o, g
   const __m128 B =
       _mm_sub_ps(_mm_mul_ps(c2, dot4(px, py, pz, ex, ey, ez)), _mm_mul_ps(_mm_mul_ps(sl, da), g));
   const __m128 C = _mm_sub_ps(_mm_mul_ps(c2, dot4(px, py, pz, px, py, pz)), _mm_mul_ps(g, g));
-  const __m128 disc = _mm_sub_ps(_mm_mul_ps(B, B), _mm_mul_ps(A, C));
+  // disc as lateralRoots() forms it: c^2 (|g dp - s dx qp|^2 - c^2 |qp x dp|^2).
+  const __m128 sdx = _mm_mul_ps(sl, da);
+  const __m128 wx = _mm_sub_ps(_mm_mul_ps(g, ex), _mm_mul_ps(sdx, px)),
+               wy = _mm_sub_ps(_mm_mul_ps(g, ey), _mm_mul_ps(sdx, py)),
+               wz = _mm_sub_ps(_mm_mul_ps(g, ez), _mm_mul_ps(sdx, pz));
+  const __m128 kx = _mm_sub_ps(_mm_mul_ps(py, ez), _mm_mul_ps(ey, pz)),
+               ky = _mm_sub_ps(_mm_mul_ps(pz, ex), _mm_mul_ps(ez, px)),
+               kz = _mm_sub_ps(_mm_mul_ps(px, ey), _mm_mul_ps(ex, py));
+  const __m128 disc = _mm_mul_ps(
+      c2, _mm_sub_ps(dot4(wx, wy, wz, wx, wy, wz), _mm_mul_ps(c2, dot4(kx, ky, kz, kx, ky, kz))));
   const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
   const __m128 sign = _mm_castsi128_ps(_mm_set1_epi32(int(0x80000000u)));
   const __m128 real = _mm_cmpge_ps(disc, zero);
@@ -507,9 +521,9 @@ struct PreparedRay {
   glm::vec3 o, d, inv;
   float maxT;
   int nearX, nearY, nearZ;
-  // Per axis, the offsets (in floats from WideNode::lo) of the near and the far box bound of a
-  // wide node's lanes: picked once per ray, so the node test does not branch on the signs.
-  int wideNear[3], wideFar[3];
+  // Per axis, the byte offsets in a WideNode of its lanes' near and far box bounds (a row of lo
+  // or of hi): picked once per ray, so the node test does not branch on the signs.
+  size_t wideNear[3], wideFar[3];
   bool valid;
 #if defined(__SSE2__)
   __m128 o4, inv4;  // (o, 0) and (inv, 1): the four-wide slab test's operands
@@ -529,11 +543,12 @@ PreparedRay prepare(const Ray& ray) {
   r.nearX = r.inv.x < 0.0f ? 3 : 0;
   r.nearY = r.inv.y < 0.0f ? 4 : 1;
   r.nearZ = r.inv.z < 0.0f ? 5 : 2;
-  static_assert(offsetof(WideNode, hi) == 24 * sizeof(float));
   for (int a = 0; a < 3; ++a) {
+    const size_t lo = offsetof(WideNode, lo) + sizeof(WideNode::lo[0]) * size_t(a);
+    const size_t hi = offsetof(WideNode, hi) + sizeof(WideNode::hi[0]) * size_t(a);
     const bool flip = r.inv[a] < 0.0f;
-    r.wideNear[a] = 8 * a + (flip ? 24 : 0);
-    r.wideFar[a] = 8 * a + (flip ? 0 : 24);
+    r.wideNear[a] = flip ? hi : lo;
+    r.wideFar[a] = flip ? lo : hi;
   }
   r.maxT = ray.maxDistance;
 #if defined(__SSE2__)
@@ -963,11 +978,13 @@ uint32_t firstEntry(const Shape& shape, const PreparedRay& r, bool any, float& b
 __attribute__((target("avx"))) unsigned wideSlabAvx(const WideNode& n, const PreparedRay& r,
                                                     float tmax, float* tn) {
   __m256 near = _mm256_setzero_ps(), far = _mm256_set1_ps(tmax);
-  const float* base = &n.lo[0][0];
+  const char* base = reinterpret_cast<const char*>(&n);
   for (int a = 0; a < 3; ++a) {
     const __m256 o = _mm256_set1_ps(r.o[a]), inv = _mm256_set1_ps(r.inv[a]);
-    const __m256 t0 = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(base + r.wideNear[a]), o), inv);
-    const __m256 t1 = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(base + r.wideFar[a]), o), inv);
+    const float* nearRow = reinterpret_cast<const float*>(base + r.wideNear[a]);
+    const float* farRow = reinterpret_cast<const float*>(base + r.wideFar[a]);
+    const __m256 t0 = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(nearRow), o), inv);
+    const __m256 t1 = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(farRow), o), inv);
     near = _mm256_max_ps(near, t0);
     far = _mm256_min_ps(far, t1);
   }
@@ -1138,8 +1155,9 @@ glm::vec3 pieceHitNormal(const Primitive& prim, const RayPiece& pc, glm::vec3 p)
 
 // The earliest piece crossing within [0, maxT] (with @p any, the first found): the piece, or
 // kNoPrimitive, with its parameter in @p best. The walk is firstEntryWide()'s over the pieces'
-// eight-wide BVH, each piece solved as soon as its box is met; of equal crossings the piece of
-// the lower primitive, then the lower piece, wins, whatever the visit order.
+// eight-wide BVH, each piece solved as soon as its box is met; of equal crossings both solved, the
+// piece of the lower primitive, then the lower piece, wins (a box whose rounded entry lies just
+// past an equal crossing is not opened, so a tie can still depend on the visit order).
 uint32_t piecesFirstHit(const Shape& shape, const PreparedRay& r, bool any, float& best) {
   const std::vector<WideNode>& wide = shape.pieceNodes();
   const std::vector<RayPiece>& pieces = shape.rayPieces();

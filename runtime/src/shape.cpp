@@ -265,14 +265,21 @@ Shape::Shape(const SphereMesh& input, const ShapeSettings& settings) {
 // its corners.
 void Shape::buildRayPieces() {
   pieces_.clear();
+  // A piece's identity: its kind, then its spheres' exact values (a face, never shared, by its
+  // primitive and index).
   struct Key {
+    RayPieceKind kind;
+    uint32_t primitive, index;
     float v[8];
     bool operator<(const Key& o) const {
+      if (kind != o.kind) return kind < o.kind;
+      if (primitive != o.primitive) return primitive < o.primitive;
+      if (index != o.index) return index < o.index;
       return std::lexicographical_compare(v, v + 8, o.v, o.v + 8);
     }
   };
   auto sphereKey = [](const Sphere& a) {
-    return Key{{a.center.x, a.center.y, a.center.z, a.radius, 0.0f, 0.0f, 0.0f, 0.0f}};
+    return Key{RayPieceKind::Sphere, 0, 0, {a.center.x, a.center.y, a.center.z, a.radius}};
   };
   std::set<Key> seen;
   std::vector<Aabb> boxes;
@@ -294,7 +301,7 @@ void Shape::buildRayPieces() {
       box = {tri[0], tri[0]};
       box.grow(Aabb{tri[1], tri[1]});
       box.grow(Aabb{tri[2], tri[2]});
-      key = {{float(i), float(index), 1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f}};  // never shared
+      key = {RayPieceKind::Face, i, index, {}};
     } else {
       box = {a->center - glm::vec3(a->radius), a->center + glm::vec3(a->radius)};
       key = sphereKey(*a);
@@ -305,7 +312,10 @@ void Shape::buildRayPieces() {
         // tolerance, which lets crossings up to eps past the circles along the axis count (eps / c
         // along the slanted surface). A nearly flat cone (c small) keeps the spheres' box.
         const glm::vec3 e = b->center - a->center;
-        const float len = glm::length(e), sl = (b->radius - a->radius) / len;
+        const float len = glm::length(e), dr = b->radius - a->radius;
+        // (len > |dr| in exact arithmetic, or there is no lateral surface; rounding, or a length
+        // whose square underflows, may say otherwise: then the spheres' box.)
+        const float sl = len > std::abs(dr) ? dr / len : 1.0f;
         const float c = std::sqrt(std::max(0.0f, 1.0f - sl * sl));
         if (c > 1e-2f) {
           const glm::vec3 u = e / len;
@@ -318,11 +328,14 @@ void Shape::buildRayPieces() {
           box.grow({m1 - c * b->radius * reach, m1 + c * b->radius * reach});
           box = {box.min - glm::vec3(eps), box.max + glm::vec3(eps)};
         } else {
+          const float eps = 2e-5f * (len + a->radius + b->radius);
           box.grow({b->center - glm::vec3(b->radius), b->center + glm::vec3(b->radius)});
+          box = {box.min - glm::vec3(eps), box.max + glm::vec3(eps)};
         }
         Key kb = sphereKey(*b);
         if (kb < key) std::swap(key, kb);
         std::copy(kb.v, kb.v + 4, key.v + 4);
+        key.kind = RayPieceKind::Lateral;
       }
     }
     if (!seen.insert(key).second) return;

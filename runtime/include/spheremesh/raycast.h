@@ -6,9 +6,9 @@
 /// round-line intersector); a wedge is the nearest of its two tangent triangles and its three
 /// edge cones (libigl's SphereMeshWedge). Shape casts walk the shape's eight-wide BVH front to back
 /// (Shape::wideNodes(); RayTraversal::Binary walks the binary one, with the same answers); a first
-/// or any hit from outside the shape's bounds walks its boundary pieces instead
-/// (Shape::rayPieces(): each corner sphere, edge cone and tangent triangle once), which agree
-/// with the per-primitive walk to float rounding.
+/// or any hit from outside the shape's bounds (by its boundaryTolerance()) walks its boundary
+/// pieces instead (Shape::rayPieces(): each corner sphere, edge cone's lateral surface and tangent
+/// triangle once), which agree with the per-primitive walk to float rounding.
 ///
 /// Conventions: a ray's direction may have any non-zero length and is normalised, so every
 /// distance is in model units along the unit direction. A ray with a zero (or non-finite)

@@ -74,9 +74,8 @@ enum class RayPieceKind : uint8_t {
 
 /// One piece of a shape's boundary for first hits from outside (Shape::rayPieces()): the union's
 /// boundary lies on these pieces, so the earliest crossing of any piece from an origin outside the
-/// solid is the entry. Its geometry is read from its primitive.
-/// The geometry is copied from the primitive, formed as its own ray test forms it, so a piece
-/// gives the crossings the per-primitive test computes.
+/// solid is the entry. Its geometry is copied from its primitive, formed as the primitive's own ray
+/// test forms it, so a piece gives the crossings the per-primitive test computes.
 struct RayPiece {
   uint32_t primitive = 0;                    ///< The lowest-index primitive it belongs to.
   RayPieceKind kind = RayPieceKind::Sphere;  ///< Sphere, lateral surface or tangent triangle.
