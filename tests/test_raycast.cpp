@@ -379,21 +379,41 @@ TEST(RaycastShape, FarOriginStaysAccurate) {
   EXPECT_NEAR(h->point.z, 0.5f, 2e-3f);
 }
 
+// Grazing cases: mesh @p e of 60, one element (a round cone every third, else a wedge) of three
+// random spheres.
+SphereMesh grazingMesh(std::mt19937& rng, int e) {
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), r(0.05f, 0.6f);
+  SphereMesh m;
+  for (int i = 0; i < 3; ++i) m.spheres.push_back({{u(rng), u(rng), u(rng)}, r(rng)});
+  if (e % 3 == 0)
+    m.segments = {{0, 1}};
+  else
+    m.triangles = {{0, 1, 2}};
+  if (e % 3 == 0) m.spheres.pop_back();
+  return m;
+}
+
+// Grazing ray @p k: tangent to @p prim's boundary at a random point, nudged in or out by
+// (k % 5 - 2) * 1e-6 along the normal. False when the random tangent came out too short.
+bool grazingRay(std::mt19937& rng, const Primitive& prim, int k, Ray& out) {
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  const ClosestPoint c = closest(prim, 2.0f * glm::vec3(u(rng), u(rng), u(rng)));
+  glm::vec3 t = glm::cross(c.normal, glm::vec3(u(rng), u(rng), u(rng)));
+  if (glm::length(t) < 1e-3f) return false;
+  t = glm::normalize(t);
+  const glm::vec3 p = c.point + (float(k % 5) - 2.0f) * 1e-6f * c.normal;
+  out = {p - 3.0f * t, t, 6.0f};
+  return true;
+}
+
 // A shape of one element casts through its BVH and the supporting half-spaces in front of the
 // exact test; those must never cut off a hit, grazing ones included: the shape's answer is the
 // primitive's, bit for bit. Rays tangent to the boundary, many lying in a wedge's face plane.
 TEST(RaycastShape, OneElementShapeMatchesItsPrimitiveOnGrazingRays) {
   std::mt19937 rng(31);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f), r(0.05f, 0.6f);
   int grazes = 0;
   for (int e = 0; e < 60; ++e) {
-    SphereMesh m;
-    for (int i = 0; i < 3; ++i) m.spheres.push_back({{u(rng), u(rng), u(rng)}, r(rng)});
-    if (e % 3 == 0)
-      m.segments = {{0, 1}};
-    else
-      m.triangles = {{0, 1, 2}};
-    if (e % 3 == 0) m.spheres.pop_back();
+    const SphereMesh m = grazingMesh(rng, e);
     // Both traversals (RayTraversal): each has its own cull in front of the exact test.
     const Shape shape(
         m, {.rayTraversal = e % 2 ? RayTraversal::Binary : RayTraversal::Wide, .rayPieces = false});
@@ -401,13 +421,8 @@ TEST(RaycastShape, OneElementShapeMatchesItsPrimitiveOnGrazingRays) {
     ASSERT_EQ(shape.wideNodes().empty(), e % 2 == 1);
     const Primitive& prim = shape.primitives()[0];
     for (int k = 0; k < 200; ++k) {
-      // Tangent to the boundary at a random point, nudged in or out by a hair.
-      const ClosestPoint c = closest(prim, 2.0f * glm::vec3(u(rng), u(rng), u(rng)));
-      glm::vec3 t = glm::cross(c.normal, glm::vec3(u(rng), u(rng), u(rng)));
-      if (glm::length(t) < 1e-3f) continue;
-      t = glm::normalize(t);
-      const glm::vec3 p = c.point + (float(k % 5) - 2.0f) * 1e-6f * c.normal;
-      const Ray ray{p - 3.0f * t, t, 6.0f};
+      Ray ray;
+      if (!grazingRay(rng, prim, k, ray)) continue;
       auto want = raycast(prim, ray);
       auto got = raycast(shape, ray);
       ASSERT_EQ(bool(got), bool(want)) << e << " " << k;
@@ -494,26 +509,15 @@ TEST(RaycastShape, PieceWalkMatchesThePrimitiveWalk) {
 // ones may go either way), and hit points on the boundary.
 TEST(RaycastShape, PieceWalkHitsAndMissesGrazingRaysAsThePrimitiveDoes) {
   std::mt19937 rng(31);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f), r(0.05f, 0.6f);
   int nudged = 0, tangentApart = 0;
   for (int e = 0; e < 60; ++e) {
-    SphereMesh m;
-    for (int i = 0; i < 3; ++i) m.spheres.push_back({{u(rng), u(rng), u(rng)}, r(rng)});
-    if (e % 3 == 0)
-      m.segments = {{0, 1}};
-    else
-      m.triangles = {{0, 1, 2}};
-    if (e % 3 == 0) m.spheres.pop_back();
+    const SphereMesh m = grazingMesh(rng, e);
     const Shape shape(m);
     ASSERT_FALSE(shape.rayPieces().empty());
     const Primitive& prim = shape.primitives()[0];
     for (int k = 0; k < 200; ++k) {
-      const ClosestPoint c = closest(prim, 2.0f * glm::vec3(u(rng), u(rng), u(rng)));
-      glm::vec3 t = glm::cross(c.normal, glm::vec3(u(rng), u(rng), u(rng)));
-      if (glm::length(t) < 1e-3f) continue;
-      t = glm::normalize(t);
-      const glm::vec3 p = c.point + (float(k % 5) - 2.0f) * 1e-6f * c.normal;
-      const Ray ray{p - 3.0f * t, t, 6.0f};
+      Ray ray;
+      if (!grazingRay(rng, prim, k, ray)) continue;
       const auto want = raycast(prim, ray), got = raycast(shape, ray);
       if (k % 5 == 2) {
         tangentApart += bool(want) != bool(got);
