@@ -146,6 +146,7 @@ AssessmentResult assess(const TriangleMesh& mesh, const SphereMesh& model,
   // milliseconds of build time pay for themselves many times over.
   ShapeSettings shapeSettings;
   shapeSettings.candidateGrid = true;
+  shapeSettings.rayPieces = false;  // no ray casts here
   const Shape shape(model, shapeSettings);
   return assess(mesh, shape, settings);
 }
