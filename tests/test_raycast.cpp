@@ -650,6 +650,67 @@ TEST(RaycastShape, BoundaryPiecesOfDegenerateElements) {
   }
 }
 
+// Two errors of the lateral cone test found in review, in both walks:
+// - a zero-radius tip: the band's seam slack let a crossing on the cone's other nappe count as on
+//   the round cone, and with two "lateral" crossings the caps were skipped, so a ray entering
+//   through the big cap and passing within 8e-6 of the tip reported its exit (3.0067) as its
+//   entry (1.5133); rays exactly through the tip remain a degenerate case;
+// - an end sphere containing the other but for float rounding (|dr| / L within 3e-8 of 1): the
+//   slope formed in float is 1, c^2 = 0, and the lateral cone was a whole plane: a ray was hit
+//   where it crossed that plane, 0.17 outside the solid. Such an edge is now the larger sphere.
+TEST(RaycastShape, LateralConeAtAZeroRadiusTipAndAtSlopeOne) {
+  SphereMesh tip;
+  tip.spheres = {{{0, 0, 0}, 0.0f}, {{1, 0, 0}, 0.5f}};
+  tip.segments = {{0, 1}};
+  const Shape pieces(tip), walk(tip, {.rayPieces = false});
+  for (float dy : {2e-6f, 5e-6f, 8e-6f, 1.2e-5f, 3e-5f}) {
+    const glm::vec3 o(3.0f, 0.2f, 0.0f);
+    const Ray ray{o, glm::vec3(0.0f, dy, 0.0f) - o};
+    std::vector<RayHit> all;
+    raycastAll(walk, ray, all);
+    ASSERT_FALSE(all.empty());
+    for (const auto& h : {raycast(pieces, ray), raycast(walk, ray),
+                          raycast(walk.primitives()[0], ray), std::optional<RayHit>(all[0])}) {
+      ASSERT_TRUE(h) << dy;
+      EXPECT_NEAR(h->distance, 1.513319f, 2e-5f) << dy;
+    }
+  }
+  // An edge from a unit sphere to one whose radius is 1 - L (1 - 1e-8): searched for a case
+  // where the float slope rounds to 1.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.5f, 1.0f);
+  int found = 0;
+  for (int it = 0; it < 100000 && found < 5; ++it) {
+    const Sphere a{{0, 0, 0}, 1.0f};
+    Sphere b{{u(rng), 0.3f * u(rng), 0.0f}, 0.0f};
+    const double len = glm::length(glm::dvec3(b.center));
+    b.radius = float(1.0 - len * (1.0 - 1e-8));
+    const double dr = double(b.radius) - 1.0;
+    if (!(std::abs(dr) < len) || b.radius < 0.0f) continue;
+    const float s = float(dr) * float(1.0 / len);
+    if (1.0f - s * s > 0.0f) continue;
+    ++found;
+    const Primitive p = makeRoundCone(a, b);
+    EXPECT_EQ(p.cones[0].length, 0.0f);  // the larger sphere
+    const glm::vec3 axis = glm::normalize(b.center);
+    const glm::vec3 side = glm::normalize(glm::cross(axis, glm::vec3(0, 0, 1)));
+    // Through a point of the tangent plane 0.17 outside the unit sphere, on into the sphere: the
+    // hit must be the sphere's, not the plane's.
+    const glm::vec3 target = axis + 0.6f * side;
+    const glm::vec3 d = glm::normalize(-axis + 0.3f * glm::vec3(0, 0, 1));
+    const Ray ray{target - 5.0f * d, d};
+    SphereMesh m;
+    m.spheres = {a, b};
+    m.segments = {{0, 1}};
+    const Shape pieces(m), walk(m, {.rayPieces = false});
+    for (const auto& h : {raycast(p, ray), raycast(pieces, ray), raycast(walk, ray)}) {
+      ASSERT_TRUE(h);
+      EXPECT_LT(std::abs(glm::length(h->point) - 1.0f), 1e-5f);
+    }
+  }
+  EXPECT_GT(found, 0);
+}
+
 // A shape's first hit on a wedge solves the three edge cones four-wide (raycast.cpp,
 // coneEntries); a single primitive's cast solves them one by one. Both must agree bit for bit, the
 // reported piece (hence the normal) included, on the wedges builders make: slender (two corners

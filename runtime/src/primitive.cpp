@@ -81,12 +81,15 @@ bool coneContains(const Sphere& a, const Sphere& b, const Sphere& s) {
 }
 
 // Constants of the round cone a-b; an end sphere containing the other gives a length-0 cone
-// that is that sphere.
+// that is that sphere. So does one that contains it but for a float's rounding: where the slope
+// s = dr / L that the queries form in float rounds to 1, c^2 = 1 - s^2 is 0 and the lateral cone
+// degenerates into a plane (the smaller sphere then pokes out of the larger by under 1e-7 L).
 RoundConeData coneData(const Sphere& a, const Sphere& b) {
   RoundConeData k;
   dvec3 c0 = toD(a.center), d = toD(b.center) - c0;
   double L = glm::length(d), dr = double(b.radius) - double(a.radius);
-  if (std::abs(dr) >= L) {
+  const float s = float(dr) * float(1.0 / L);  // as raycast.cpp forms it (L > 0 below)
+  if (std::abs(dr) >= L || !(1.0f - s * s > 0.0f)) {
     const Sphere& big = dr >= 0 ? b : a;
     k.c0 = big.center;
     k.r0 = big.radius;

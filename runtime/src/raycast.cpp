@@ -139,8 +139,10 @@ inline LateralRoots lateralRoots(glm::vec3 c0, glm::vec3 axis, float r0, float s
   L.has0 = A != 0.0f, L.has1 = q != 0.0f;
   L.l0 = L.has0 ? q / A : 0.0f, L.l1 = L.has1 ? L.C / q : 0.0f;
   L.x0l = L.x0 + L.l0 * L.dx, L.x1l = L.x0 + L.l1 * L.dx;
-  L.in0 = L.has0 && L.x0l >= bandLo && L.x0l <= bandHi;
-  L.in1 = L.has1 && L.x1l >= bandLo && L.x1l <= bandHi;
+  // In the band and on the round cone's nappe (r0 + s x >= 0): the band's seam slack reaches
+  // past a zero-radius tip onto the other nappe, whose crossing was then taken as an entry.
+  L.in0 = L.has0 && L.x0l >= bandLo && L.x0l <= bandHi && r0 + s * L.x0l >= 0.0f;
+  L.in1 = L.has1 && L.x1l >= bandLo && L.x1l <= bandHi && r0 + s * L.x1l >= 0.0f;
   return L;
 }
 
@@ -245,14 +247,15 @@ inline void coneEntries(const Primitive& prim, const WedgeRay& w, glm::vec3 o, g
   const __m128 l1 = _mm_div_ps(C, _mm_or_ps(_mm_and_ps(has1, q), _mm_andnot_ps(has1, one)));
   const __m128 bandLo = _mm_load_ps(w.bandLo), bandHi = _mm_load_ps(w.bandHi);
   const __m128 x0l = _mm_add_ps(x0, _mm_mul_ps(l0, da)), x1l = _mm_add_ps(x0, _mm_mul_ps(l1, da));
-  const __m128 in0 =
-      _mm_and_ps(has0, _mm_and_ps(_mm_cmpge_ps(x0l, bandLo), _mm_cmple_ps(x0l, bandHi)));
-  const __m128 in1 =
-      _mm_and_ps(has1, _mm_and_ps(_mm_cmpge_ps(x1l, bandLo), _mm_cmple_ps(x1l, bandHi)));
+  // r0 + s x at each root: on the round cone's nappe when >= 0 (lateralRoots()).
+  const __m128 g0 = _mm_add_ps(r0, _mm_mul_ps(sl, x0l)), g1 = _mm_add_ps(r0, _mm_mul_ps(sl, x1l));
+  const __m128 in0 = _mm_and_ps(_mm_and_ps(has0, _mm_cmpge_ps(g0, zero)),
+                                _mm_and_ps(_mm_cmpge_ps(x0l, bandLo), _mm_cmple_ps(x0l, bandHi)));
+  const __m128 in1 = _mm_and_ps(_mm_and_ps(has1, _mm_cmpge_ps(g1, zero)),
+                                _mm_and_ps(_mm_cmpge_ps(x1l, bandLo), _mm_cmple_ps(x1l, bandHi)));
   const __m128 negEps = _mm_xor_ps(eps, sign);
-  const __m128 crossesK =
-      _mm_or_ps(_mm_and_ps(has0, _mm_cmpge_ps(_mm_add_ps(r0, _mm_mul_ps(sl, x0l)), negEps)),
-                _mm_and_ps(has1, _mm_cmpge_ps(_mm_add_ps(r0, _mm_mul_ps(sl, x1l)), negEps)));
+  const __m128 crossesK = _mm_or_ps(_mm_and_ps(has0, _mm_cmpge_ps(g0, negEps)),
+                                    _mm_and_ps(has1, _mm_cmpge_ps(g1, negEps)));
   // No cap crossing counts where both lateral ones do, or where the line misses K.
   const __m128 skipCaps =
       _mm_or_ps(_mm_and_ps(in0, in1),
