@@ -24,6 +24,10 @@ install(DIRECTORY include/spheremesh DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # nothing here reads); -fno-math-errno drops the guard and lets loops vectorise to sqrtps.
 # NaN and infinity results are unchanged (unlike -ffast-math, which validation relies on not
 # having). Private: consumers' own flags are theirs to choose.
+# -ffp-contract=off: no fused multiply-adds, even where the target has them (-march=native), so
+# that the answers the tests pin bit for bit (the four-wide cone test against the scalar one, the
+# wide and binary ray walks, the simulation's state hashes) stay the same on every x86-64 build.
+# On the default target, which has no FMA, it changes nothing.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(spheremesh_runtime PRIVATE -fno-math-errno)
+  target_compile_options(spheremesh_runtime PRIVATE -fno-math-errno -ffp-contract=off)
 endif()
