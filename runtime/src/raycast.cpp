@@ -1114,7 +1114,7 @@ inline float pieceCrossing(const RayPiece& pc, const PreparedRay& r) {
   // The origin moved next to the primitive's bounding sphere centre, as exactInterval()'s callers
   // move it, so the crossings are theirs. (No bounding-sphere cull: the piece's box, already met,
   // is much tighter, and behind the origin it is not met.)
-  const float shift = glm::dot(pc.bound.center - r.o, r.d);
+  const float shift = glm::dot(pc.anchor - r.o, r.d);
   const glm::vec3 o = r.o + shift * r.d;
   Crossings x;
   switch (pc.kind) {

@@ -83,6 +83,20 @@ RayBound makeRayBound(const Primitive& prim, float slack) {
   return b;
 }
 
+// The lateral band of round cone @p k as raycast.cpp's coneCrossings() forms it (same operations,
+// so the same floats): the slope s, the end radius r1, the band [lo, hi] along the axis between
+// the tangent circles and the seam tolerance eps. For the four-wide cones and the ray pieces.
+struct LateralBand {
+  float s, r1, lo, hi, eps;
+};
+LateralBand lateralBand(const RoundConeData& k) {
+  LateralBand b;
+  b.s = k.dr * k.invLength, b.r1 = k.r0 + k.dr;
+  b.lo = -b.s * k.r0, b.hi = k.length - b.s * b.r1;
+  b.eps = 1e-5f * (k.length + k.r0 + b.r1);
+  return b;
+}
+
 // The wedge's edge cones lane by lane for ray casts (see WedgeRay), each constant formed as
 // raycast.cpp's scalar cone test forms it, so that both give the same crossings bit for bit.
 WedgeRay makeWedgeRay(const Primitive& prim) {
@@ -91,9 +105,7 @@ WedgeRay makeWedgeRay(const Primitive& prim) {
   for (int lane = 0; lane < 4; ++lane) {
     const RoundConeData& k = prim.cones[lane % 3];
     if (!(k.length > 0.0f)) return w;
-    const float s = k.dr * k.invLength, r1 = k.r0 + k.dr;
-    const float lo = -s * k.r0, hi = k.length - s * r1;
-    const float eps = 1e-5f * (k.length + k.r0 + r1);
+    const auto [s, r1, lo, hi, eps] = lateralBand(k);
     const glm::vec3 c1 = k.c0 + k.length * k.axis;
     w.cx[lane] = k.c0.x, w.cy[lane] = k.c0.y, w.cz[lane] = k.c0.z;
     w.c1x[lane] = c1.x, w.c1y[lane] = c1.y, w.c1z[lane] = c1.z;
@@ -350,17 +362,16 @@ void Shape::buildRayPieces() {
       return !inside;
     });
     if (inside) return;
-    RayPiece piece{i, kind, index, primitives_[i].boundingSphere};
+    RayPiece piece{i, kind, index, primitives_[i].boundingSphere.center};
     const Primitive& p = primitives_[i];
     if (kind == RayPieceKind::Sphere) {
       piece.a = a->center, piece.r = a->radius;
     } else if (kind == RayPieceKind::Lateral) {  // as raycast.cpp's coneCrossings() forms them
       const RoundConeData& k = p.cones[index];
-      piece.s = k.dr * k.invLength, piece.c2 = 1.0f - piece.s * piece.s;
-      const float r1 = k.r0 + k.dr, lo = -piece.s * k.r0, hi = k.length - piece.s * r1;
-      const float eps = 1e-5f * (k.length + k.r0 + r1);
+      const LateralBand b = lateralBand(k);
+      piece.s = b.s, piece.c2 = 1.0f - b.s * b.s;
       piece.a = k.c0, piece.r = k.r0, piece.u = k.axis;
-      piece.bandLo = lo - eps, piece.bandHi = hi + eps;
+      piece.bandLo = b.lo - b.eps, piece.bandHi = b.hi + b.eps;
     } else {
       piece.a = tri[0], piece.u = tri[1], piece.v = tri[2];
       piece.n = index == 0 ? p.nPlus : p.nMinus;

@@ -80,7 +80,8 @@ struct RayPiece {
   uint32_t primitive = 0;                    ///< The lowest-index primitive it belongs to.
   RayPieceKind kind = RayPieceKind::Sphere;  ///< Sphere, lateral surface or tangent triangle.
   uint8_t index = 0;                         ///< Which corner, cone or face of the primitive.
-  Sphere bound{};                            ///< The primitive's bounding sphere.
+  glm::vec3 anchor{
+      0.0f};          ///< The primitive's bounding-sphere centre: casts move the origin near it.
   glm::vec3 a{0.0f};  ///< Sphere: centre; lateral: start centre c0; face: corner 0.
   float r = 0.0f;     ///< Sphere: radius; lateral: start radius r0.
   glm::vec3 u{0.0f};  ///< Lateral: unit axis; face: corner 1.
