@@ -847,6 +847,55 @@ TEST(RaycastShape, WideBvhHoldsEveryPrimitiveOnce) {
   }
 }
 
+// Every layout of a binary subtree in at most @p limit lanes of its parent, as (lanes, summed area
+// of the wide nodes it makes), listed one by one (the brute-force oracle of the collapse): the
+// subtree as one lane holding its own node, or (a leaf) its items, or (an inner node) any layout
+// of its left child beside any of its right child.
+std::vector<std::pair<int, double>> allLayouts(const Bvh& bvh, uint32_t b, int limit) {
+  const Bvh::Node& n = bvh.nodes()[b];
+  std::vector<std::pair<int, double>> out;
+  double inside = INFINITY;  // the node's own contents in eight lanes, the cheapest way
+  if (n.leaf()) {
+    if (int(n.count) <= limit) out.push_back({int(n.count), 0.0});
+    inside = 0.0;
+  } else {
+    const auto left = allLayouts(bvh, b + 1, 7), right = allLayouts(bvh, n.offset, 7);
+    for (const auto& [cl, al] : left)
+      for (const auto& [cr, ar] : right) {
+        if (cl + cr <= limit) out.push_back({cl + cr, al + ar});
+        if (cl + cr <= 8) inside = std::min(inside, al + ar);
+      }
+  }
+  out.push_back({1, double(n.box.surfaceArea()) + inside});  // last: the node of its own
+  return out;
+}
+
+// The wide BVH is a collapse of the binary one (each lane's box is a binary node's or an item's)
+// whose wide nodes have the least summed surface area of all collapses, so that a ray enters the
+// fewest; the oracle lists every collapse (small trees: 3-60 spheres, leaves of up to four).
+TEST(RaycastShape, WideBvhIsTheCollapseOfLeastNodeArea) {
+  for (int spheres : {3, 8, 14, 20, 30, 45, 60}) {
+    const Shape shape(randomMesh(90 + spheres, spheres));
+    const Bvh& bvh = shape.bvh();
+    const auto& nodes = shape.wideNodes();
+    double area = 0.0;
+    for (const WideNode& n : nodes)
+      for (uint32_t l = 0; l < n.count; ++l) {
+        if (n.child[l] & kWidePrimitive) continue;
+        const Aabb box{{n.lo[0][l], n.lo[1][l], n.lo[2][l]}, {n.hi[0][l], n.hi[1][l], n.hi[2][l]}};
+        const bool binaryBox = std::any_of(
+            bvh.nodes().begin(), bvh.nodes().end(),
+            [&](const auto& b) { return b.box.min == box.min && b.box.max == box.max; });
+        EXPECT_TRUE(binaryBox) << spheres;
+        area += box.surfaceArea();
+      }
+    area += bvh.nodes()[0].box.surfaceArea();  // the root, which every ray that meets it enters
+    const double least = allLayouts(bvh, 0, 1).back().second;  // the root: always a node
+    EXPECT_NEAR(area, least, 1e-5 * least)
+        << spheres << " spheres, " << nodes.size() << " nodes";
+  }
+}
+
 TEST(RaycastShape, BatchMatchesSingle) {
   Shape shape(randomMesh(21));
   std::mt19937 rng(21);

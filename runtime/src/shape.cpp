@@ -128,62 +128,91 @@ WedgeRay makeWedgeRay(const Primitive& prim) {
   return w;
 }
 
-// Each wide node takes the binary subtree's nodes nearest its top: starting from the binary node's
-// two children (or a leaf's items), the child with the largest surface area is opened in place of
-// itself until eight are reached or only primitives are left (the SAH order of Wald et al. 2008).
-// A child that stays a binary node becomes a wide node of its own.
+// The eight-wide BVH that a ray visits fewest nodes of, collapsed from the binary one by dynamic
+// programming (the SAH-optimal collapse of Ylitie, Karras and Laine 2017, "Efficient incoherent
+// ray traversal on GPUs through compressed wide BVHs"). Every item keeps a lane of its own box,
+// so the items' tests do not depend on the collapse; what does is the number of wide nodes a ray
+// enters, in proportion to their boxes' surface area. So the collapse minimises the summed area
+// of the wide nodes: cost(n, i) is the least for binary subtree n laid out in at most i lanes of
+// its parent, either one lane holding a wide node of its own (area(n) plus the best layout of n's
+// children in eight lanes) or its children's layouts side by side (a leaf's items, one a lane).
 void collapseToWide(const Bvh& bvh, std::vector<WideNode>& wide) {
   const auto& nodes = bvh.nodes();
   wide.clear();
   if (nodes.empty()) return;
-  struct Pending {
-    uint32_t binary;  // binary node to collapse
-    uint32_t wide;    // wide node to fill
+  constexpr int kLanes = 8;
+  struct Choice {
+    float cost = INFINITY;  // least summed wide-node area of the layout
+    bool valid = false;     // the layout exists (a leaf's items fit)
+    bool own = false;       // the subtree is one lane holding a wide node of its own
+    int8_t split = 0;       // spread inner node: lanes given to the left child
   };
-  // A child while a node is collected: a binary node, or item slot k (items()[k]).
-  struct Child {
-    bool item;
-    uint32_t index;
+  struct Table {
+    Choice spread[kLanes + 1];  // the subtree's contents side by side in at most i lanes
+    Choice best[kLanes + 1];    // the subtree in at most i lanes: spread, or its own node
   };
-  auto open = [&](uint32_t b, std::vector<Child>& out) {
+  std::vector<Table> table(nodes.size());
+  // Children have larger indices than their parent (left = b + 1, right = offset): bottom up.
+  for (size_t b = nodes.size(); b-- > 0;) {
     const Bvh::Node& n = nodes[b];
-    if (n.leaf()) {
-      for (uint32_t k = n.offset; k < n.offset + n.count; ++k) out.push_back({true, k});
-    } else {
-      out.push_back({false, b + 1});
-      out.push_back({false, n.offset});
+    Table& t = table[b];
+    for (int i = 1; i <= kLanes; ++i) {
+      Choice& c = t.spread[i];
+      if (n.leaf()) {
+        if (n.count <= uint32_t(i)) c = {0.0f, true, false, 0};
+        continue;
+      }
+      const Table& l = table[b + 1];
+      const Table& r = table[n.offset];
+      for (int j = 1; j < i; ++j) {
+        const float cost = l.best[j].cost + r.best[i - j].cost;
+        if (!c.valid || cost < c.cost) c = {cost, true, false, int8_t(j)};
+      }
     }
+    // Rays never enter an empty box (a node of items with empty boxes): it costs nothing.
+    const bool empty = n.box.min.x > n.box.max.x;
+    const Choice own{(empty ? 0.0f : n.box.surfaceArea()) + t.spread[kLanes].cost, true, true, 0};
+    for (int i = 1; i <= kLanes; ++i)
+      t.best[i] = t.spread[i].valid && !(own.cost < t.spread[i].cost) ? t.spread[i] : own;
+  }
+  // Leaves hold at most eight items (Shape builds with four or two), so every layout exists.
+  assert(table[0].spread[kLanes].valid);
+  struct Lane {
+    bool item;
+    uint32_t index;  // items() slot, or the binary node that becomes a wide node
+  };
+  std::vector<Lane> lanes;
+  // Appends the lanes of subtree @p b laid out in at most @p i lanes (its spread[i] with @p spread,
+  // else its best[i]).
+  auto layout = [&](auto&& self, uint32_t b, int i, bool spread) -> void {
+    const Bvh::Node& n = nodes[b];
+    const Choice& c = spread ? table[b].spread[i] : table[b].best[i];
+    if (c.own) {
+      lanes.push_back({false, b});
+    } else if (n.leaf()) {
+      for (uint32_t k = n.offset; k < n.offset + n.count; ++k) lanes.push_back({true, k});
+    } else {
+      self(self, b + 1, c.split, false);
+      self(self, n.offset, i - c.split, false);
+    }
+  };
+  struct Pending {
+    uint32_t binary;  // binary node whose contents fill the wide node
+    uint32_t wide;
   };
   std::vector<Pending> work{{0, 0}};
   wide.emplace_back();
-  std::vector<Child> children;
   while (!work.empty()) {
     const Pending p = work.back();
     work.pop_back();
-    children.clear();
-    open(p.binary, children);
-    for (;;) {
-      int pick = -1;
-      float area = -1.0f;
-      for (size_t i = 0; i < children.size(); ++i) {
-        if (children[i].item) continue;
-        const Bvh::Node& n = nodes[children[i].index];
-        const size_t grows = n.leaf() ? n.count : 2;
-        if (children.size() - 1 + grows > 8) continue;
-        if (n.box.surfaceArea() > area) area = n.box.surfaceArea(), pick = int(i);
-      }
-      if (pick < 0) break;
-      const uint32_t b = children[size_t(pick)].index;
-      children.erase(children.begin() + pick);
-      open(b, children);
-    }
-    // Each child's box into its lane (a new wide node for a child that stays a binary node).
+    lanes.clear();
+    layout(layout, p.binary, kLanes, true);
     WideNode w;
     for (int a = 0; a < 3; ++a)
-      for (int l = 0; l < 8; ++l) w.lo[a][l] = INFINITY, w.hi[a][l] = -INFINITY;
-    w.count = uint32_t(children.size());
-    for (size_t l = 0; l < children.size(); ++l) {
-      const Child& c = children[l];
+      for (int l = 0; l < kLanes; ++l) w.lo[a][l] = INFINITY, w.hi[a][l] = -INFINITY;
+    w.count = uint32_t(lanes.size());
+    for (size_t l = 0; l < lanes.size(); ++l) {
+      const Lane& c = lanes[l];
       const Aabb box = c.item ? bvh.itemBoxes()[c.index] : nodes[c.index].box;
       for (int a = 0; a < 3; ++a) w.lo[a][l] = box.min[a], w.hi[a][l] = box.max[a];
       if (c.item) {
