@@ -534,30 +534,54 @@ struct PreparedRay {
 };
 
 PreparedRay prepare(const Ray& ray) {
-  PreparedRay r{};
+  // Written without branches on the ray's values (selects, not ifs): each ray goes its own way
+  // through the tree later, and a mispredicted branch here costs as much as a box test.
+  PreparedRay r;  // one object returned (no copy); when not valid, nothing else is read
   const float len = glm::length(ray.direction);
-  r.valid = len > 0.0f && std::isfinite(len) && !(ray.maxDistance < 0.0f) &&
+  r.valid = (len > 0.0f) & std::isfinite(len) & !(ray.maxDistance < 0.0f) &
             std::isfinite(ray.origin.x + ray.origin.y + ray.origin.z);
   if (!r.valid) return r;
   r.o = ray.origin;
-  r.d = ray.direction / len;
-  for (int i = 0; i < 3; ++i)
-    r.inv[i] = std::abs(r.d[i]) > 1e-30f ? 1.0f / r.d[i] : std::copysign(1e30f, r.d[i]);
-  r.nearX = r.inv.x < 0.0f ? 3 : 0;
-  r.nearY = r.inv.y < 0.0f ? 4 : 1;
-  r.nearZ = r.inv.z < 0.0f ? 5 : 2;
-  for (int a = 0; a < 3; ++a) {
-    const size_t lo = offsetof(WideNode, lo) + sizeof(WideNode::lo[0]) * size_t(a);
-    const size_t hi = offsetof(WideNode, hi) + sizeof(WideNode::hi[0]) * size_t(a);
-    const bool flip = r.inv[a] < 0.0f;
-    r.wideNear[a] = flip ? hi : lo;
-    r.wideFar[a] = flip ? lo : hi;
-  }
   r.maxT = ray.maxDistance;
+  // A zero direction component divides as +-1e-30 (no division by zero, no NaN in the slab test).
+  unsigned negative = 0;  // bit a: the direction's component a is negative
 #if defined(__SSE2__)
+  // The same divisions as the scalar form below, four lanes at once (lane 3 is 0 / len = 0).
+  const __m128 d4 = _mm_div_ps(_mm_setr_ps(ray.direction.x, ray.direction.y, ray.direction.z, 0.0f),
+                               _mm_set1_ps(len));
+  const __m128 sign = _mm_set1_ps(-0.0f), tiny = _mm_set1_ps(1e-30f);
+  const __m128 usable = _mm_cmpgt_ps(_mm_andnot_ps(sign, d4), tiny);
+  const __m128 divisor = _mm_or_ps(_mm_and_ps(usable, d4),
+                                   _mm_andnot_ps(usable, _mm_or_ps(_mm_and_ps(sign, d4), tiny)));
+  __m128 inv4 = _mm_div_ps(_mm_set1_ps(1.0f), divisor);
+  negative = unsigned(_mm_movemask_ps(inv4)) & 7u;
+  alignas(16) float dv[4], iv[4];
+  _mm_store_ps(dv, d4);
+  inv4 = _mm_shuffle_ps(inv4, _mm_unpackhi_ps(inv4, _mm_set1_ps(1.0f)), _MM_SHUFFLE(3, 0, 1, 0));
+  _mm_store_ps(iv, inv4);
+  r.d = {dv[0], dv[1], dv[2]};
+  r.inv = {iv[0], iv[1], iv[2]};
   r.o4 = _mm_setr_ps(r.o.x, r.o.y, r.o.z, 0.0f);
-  r.inv4 = _mm_setr_ps(r.inv.x, r.inv.y, r.inv.z, 1.0f);
+  r.inv4 = inv4;  // (inv, 1)
+#else
+  r.d = ray.direction / len;
+  for (int i = 0; i < 3; ++i) {
+    const float di = std::abs(r.d[i]) > 1e-30f ? r.d[i] : std::copysign(1e-30f, r.d[i]);
+    r.inv[i] = 1.0f / di;
+    negative |= unsigned(r.inv[i] < 0.0f) << i;
+  }
 #endif
+  r.nearX = 3 * int(negative & 1u);
+  r.nearY = 1 + 3 * int((negative >> 1) & 1u);
+  r.nearZ = 2 + 3 * int((negative >> 2) & 1u);
+  constexpr size_t kRow = sizeof(WideNode::lo[0]);
+  constexpr size_t kLoToHi = offsetof(WideNode, hi) - offsetof(WideNode, lo);
+  for (int a = 0; a < 3; ++a) {
+    const size_t lo = offsetof(WideNode, lo) + kRow * size_t(a);
+    const size_t flip = (negative >> a) & 1u;
+    r.wideNear[a] = lo + flip * kLoToHi;
+    r.wideFar[a] = lo + (1 - flip) * kLoToHi;
+  }
   return r;
 }
 
@@ -1105,8 +1129,9 @@ inline uint32_t findFirstEntry(const Shape& shape, const PreparedRay& r, bool an
 
 // Whether @p o lies outside @p box by more than @p margin on some axis.
 inline bool outsideBox(const Aabb& box, glm::vec3 o, float margin) {
-  return o.x < box.min.x - margin || o.y < box.min.y - margin || o.z < box.min.z - margin ||
-         o.x > box.max.x + margin || o.y > box.max.y + margin || o.z > box.max.z + margin;
+  // Bitwise ors: one branch, not six that depend on the ray's direction.
+  return (o.x < box.min.x - margin) | (o.y < box.min.y - margin) | (o.z < box.min.z - margin) |
+         (o.x > box.max.x + margin) | (o.y > box.max.y + margin) | (o.z > box.max.z + margin);
 }
 
 // The earliest crossing at t >= 0 of piece @p pc by the ray, or infinity.
