@@ -70,12 +70,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // The boundary pieces (first hits from outside the bounds) solve the crossings the primitive
     // walk solves and more (whole corner spheres), without its half-space bounds: they may miss
     // only where the walk's hit grazes, or where float cannot resolve the primitive hit (corner
-    // coordinates over 10^4 times its largest radius: the long cone seeds, 0.02 thick at 10^6,
-    // below an ulp), or where rounding has moved that hit off the boundary by more than 1e-5 of
-    // the scale. Every hit of either must still lie on the boundary to 1e-3 of it (below).
+    // coordinates, or the ray's origin or its distance to the hit, over 10^4 times the
+    // primitive's largest radius: the long cone seeds, 0.02 thick at 10^6, below an ulp; a ray
+    // from 1.7e5 away, whose points are 0.016 apart, through a wedge 0.03 thick, where a piece
+    // solved from another primitive's anchor sees the line shifted by that much), or where
+    // rounding has moved that hit off the boundary by more than 1e-5 of the scale. Every hit of
+    // either must still lie on the boundary to 1e-3 of it (below).
     auto resolved = [&](const spheremesh::RayHit& h) {
       const spheremesh::Primitive& prim = shape.primitives()[h.primitive];
-      float reach = 0.0f, radius = 0.0f;
+      float reach = std::max({h.distance, std::fabs(ray.origin.x), std::fabs(ray.origin.y),
+                              std::fabs(ray.origin.z)}),
+            radius = 0.0f;
       for (int k = 0; k < prim.cornerCount; ++k) {
         const glm::vec3 c = prim.corners[k].center;
         reach = std::max({reach, std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});

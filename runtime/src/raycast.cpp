@@ -111,39 +111,65 @@ inline bool sphereRoots(glm::vec3 c, float r, glm::vec3 o, glm::vec3 d, float& t
 // ray pieces, so both give the same roots bit for bit.
 struct LateralRoots {
   float x0, dx, g, C;  // origin's axial coordinate, direction's, r0 + s x0, the constant term
+  float A = 0.0f, B = 0.0f, disc = -1.0f;              // the rest of the quadratic
   float l0 = 0.0f, l1 = 0.0f, x0l = 0.0f, x1l = 0.0f;  // the roots and their axial coordinates
   bool real = false, has0 = false, has1 = false, in0 = false, in1 = false;
 };
 
-inline LateralRoots lateralRoots(glm::vec3 c0, glm::vec3 axis, float r0, float s, float c2,
-                                 float bandLo, float bandHi, glm::vec3 o, glm::vec3 d) {
+// The quadratic A t^2 + 2 B t + C of the lateral cone along the line and its discriminant (the
+// roots are left to lateralRoots() and lateralEntry()).
+inline LateralRoots lateralQuadratic(glm::vec3 c0, glm::vec3 axis, float r0, float s, float c2,
+                                     glm::vec3 o, glm::vec3 d) {
   LateralRoots L;
   const glm::vec3 q0 = o - c0;
   L.x0 = glm::dot(q0, axis), L.dx = glm::dot(d, axis);
   // y^2 = |qp + t dp|^2 (radial parts): A t^2 + 2 B t + C.
   const glm::vec3 qp = q0 - L.x0 * axis, dp = d - L.dx * axis;
   L.g = r0 + s * L.x0;
-  const float A = c2 * glm::dot(dp, dp) - s * s * L.dx * L.dx;
-  const float B = c2 * glm::dot(qp, dp) - s * L.dx * L.g;
+  L.A = c2 * glm::dot(dp, dp) - s * s * L.dx * L.dx;
+  L.B = c2 * glm::dot(qp, dp) - s * L.dx * L.g;
   L.C = c2 * glm::dot(qp, qp) - L.g * L.g;
   // disc = B^2 - A C, expanded (Lagrange's identity) into c^2 (|g dp - s dx qp|^2 - c^2 |qp x
   // dp|^2): B^2 and A C cancel to about 1e-7 of |qp|^2 in float, which made rays passing within
   // about 3e-4 of the size of a thin or zero-radius edge cross it; the cross product keeps the
   // error at about 1e-7 of |qp| in the ray's distance from the axis.
   const glm::vec3 w = L.g * dp - s * L.dx * qp, x = glm::cross(qp, dp);
-  const float disc = c2 * (glm::dot(w, w) - c2 * glm::dot(x, x));
-  if (!(disc >= 0.0f)) return L;
+  L.disc = c2 * (glm::dot(w, w) - c2 * glm::dot(x, x));
+  return L;
+}
+
+inline LateralRoots lateralRoots(glm::vec3 c0, glm::vec3 axis, float r0, float s, float c2,
+                                 float bandLo, float bandHi, glm::vec3 o, glm::vec3 d) {
+  LateralRoots L = lateralQuadratic(c0, axis, r0, s, c2, o, d);
+  if (!(L.disc >= 0.0f)) return L;
   L.real = true;
   // Stable roots (Numerical Recipes 5.6): q = -(B + sign(B) sqrt(disc)), t = q / A and C / q.
-  const float q = -(B + std::copysign(std::sqrt(disc), B));
-  L.has0 = A != 0.0f, L.has1 = q != 0.0f;
-  L.l0 = L.has0 ? q / A : 0.0f, L.l1 = L.has1 ? L.C / q : 0.0f;
+  const float q = -(L.B + std::copysign(std::sqrt(L.disc), L.B));
+  L.has0 = L.A != 0.0f, L.has1 = q != 0.0f;
+  L.l0 = L.has0 ? q / L.A : 0.0f, L.l1 = L.has1 ? L.C / q : 0.0f;
   L.x0l = L.x0 + L.l0 * L.dx, L.x1l = L.x0 + L.l1 * L.dx;
   // In the band and on the round cone's nappe (r0 + s x >= 0): the band's seam slack reaches
   // past a zero-radius tip onto the other nappe, whose crossing was then taken as an entry.
   L.in0 = L.has0 && L.x0l >= bandLo && L.x0l <= bandHi && r0 + s * L.x0l >= 0.0f;
   L.in1 = L.has1 && L.x1l >= bandLo && L.x1l <= bandHi && r0 + s * L.x1l >= 0.0f;
   return L;
+}
+
+// Of lateralRoots()'s two roots (the same values bit for bit), the one where the line enters the
+// cone's solid, if it lies in the band on the round cone's nappe; else infinity. The cone's
+// function F = c^2 y^2 - (r0 + s x)^2 along the line is A t^2 + 2 B t + C, whose slope A t + B
+// is -sqrt(disc) at the root (-B - sqrt(disc)) / A: that is q / A when B >= 0 and C / q when B
+// < 0 (q as there, signs as copysign takes them), whatever the sign of A.
+inline float lateralEntry(glm::vec3 c0, glm::vec3 axis, float r0, float s, float c2, float bandLo,
+                          float bandHi, glm::vec3 o, glm::vec3 d) {
+  const LateralRoots L = lateralQuadratic(c0, axis, r0, s, c2, o, d);
+  if (!(L.disc >= 0.0f)) return kInf;
+  const float q = -(L.B + std::copysign(std::sqrt(L.disc), L.B));
+  const bool viaC = std::signbit(L.B);
+  if (viaC ? q == 0.0f : L.A == 0.0f) return kInf;  // a tangent line, or no second root
+  const float l = viaC ? L.C / q : q / L.A;
+  const float xl = L.x0 + l * L.dx;
+  return xl >= bandLo && xl <= bandHi && r0 + s * xl >= 0.0f ? l : kInf;
 }
 
 inline void coneCrossings(const RoundConeData& k, uint8_t i, glm::vec3 o, glm::vec3 d,
@@ -538,8 +564,8 @@ PreparedRay prepare(const Ray& ray) {
   // through the tree later, and a mispredicted branch here costs as much as a box test.
   PreparedRay r;  // one object returned (no copy); when not valid, nothing else is read
   const float len = glm::length(ray.direction);
-  r.valid = (len > 0.0f) & std::isfinite(len) & !(ray.maxDistance < 0.0f) &
-            std::isfinite(ray.origin.x + ray.origin.y + ray.origin.z);
+  r.valid = (int(len > 0.0f) & int(std::isfinite(len)) & int(!(ray.maxDistance < 0.0f)) &
+             int(std::isfinite(ray.origin.x + ray.origin.y + ray.origin.z))) != 0;
   if (!r.valid) return r;
   r.o = ray.origin;
   r.maxT = ray.maxDistance;
@@ -1134,35 +1160,35 @@ inline bool outsideBox(const Aabb& box, glm::vec3 o, float margin) {
          (o.x > box.max.x + margin) | (o.y > box.max.y + margin) | (o.z > box.max.z + margin);
 }
 
-// The earliest crossing at t >= 0 of piece @p pc by the ray, or infinity.
+// Where the ray enters the solid through piece @p pc at t >= 0, or infinity. From an origin
+// outside the solid (the piece walk's rays) the first hit is an entry into some primitive, so a
+// crossing where the ray leaves the piece's primitive (the later root of a sphere, the exit root
+// of a cone, a face whose outward normal faces along the ray) can never be it and is not solved.
 inline float pieceCrossing(const RayPiece& pc, const PreparedRay& r) {
   // The origin moved next to the primitive's bounding sphere centre, as exactInterval()'s callers
   // move it, so the crossings are theirs. (No bounding-sphere cull: the piece's box, already met,
   // is much tighter, and behind the origin it is not met.)
   const float shift = glm::dot(pc.anchor - r.o, r.d);
   const glm::vec3 o = r.o + shift * r.d;
-  Crossings x;
+  float t = kInf;
   switch (pc.kind) {
     case RayPieceKind::Sphere: {
-      float t0, t1;
-      if (sphereRoots(pc.a, pc.r, o, r.d, t0, t1)) x.add(t0, 0), x.add(t1, 0);
+      float t1;
+      if (!sphereRoots(pc.a, pc.r, o, r.d, t, t1)) t = kInf;
       break;
     }
-    case RayPieceKind::Lateral: {
-      const LateralRoots L =
-          lateralRoots(pc.a, pc.u, pc.r, pc.s, pc.c2, pc.bandLo, pc.bandHi, o, r.d);
-      if (L.in0) x.add(L.l0, 0);
-      if (L.in1) x.add(L.l1, 0);
+    case RayPieceKind::Lateral:
+      t = lateralEntry(pc.a, pc.u, pc.r, pc.s, pc.c2, pc.bandLo, pc.bandHi, o, r.d);
       break;
-    }
     case RayPieceKind::Face:
-      triangleCrossing(pc.a, pc.u, pc.v, pc.n, o, r.d, 0, x);
+      if (glm::dot(pc.n, r.d) < 0.0f) {
+        Crossings x;
+        triangleCrossing(pc.a, pc.u, pc.v, pc.n, o, r.d, 0, x);
+        if (x.any()) t = x.lo;
+      }
       break;
   }
-  if (!x.any()) return kInf;
-  // Both crossings behind the origin, or (the origin outside) the later one ahead.
-  if (x.lo + shift >= 0.0f) return x.lo + shift;
-  return x.hi + shift >= 0.0f ? x.hi + shift : kInf;
+  return t + shift >= 0.0f ? t + shift : kInf;
 }
 
 // Outward unit normal at boundary point @p p of piece @p pc.
