@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <set>
 #include <vector>
@@ -658,6 +659,49 @@ TEST(RaycastShape, BoundaryPiecesOfDegenerateElements) {
 // - an end sphere containing the other but for float rounding (|dr| / L within 3e-8 of 1): the
 //   slope formed in float is 1, c^2 = 0, and the lateral cone was a whole plane: a ray was hit
 //   where it crossed that plane, 0.17 outside the solid. Such an edge is now the larger sphere.
+// A ray along the axis of a pointed cone, into its zero-radius tip (found by a reviewer): the line
+// meets the cone in a double root at the apex, which rounding splits across it; the entering
+// root fell on the other nappe and the piece walk took the far sphere's entry, 0.16 inside the
+// solid (or missed, with maxDistance 3.1). Then over random pointed cones, every such ray must
+// hit the tip, as the per-primitive walk does.
+TEST(RaycastShape, PieceWalkAlongTheAxisIntoAZeroRadiusTip) {
+  SphereMesh m;
+  m.spheres = {{{-0x1.b4ccep-3f, -0x1.8a906p-4f, -0x1.2276d4p-2f}, 0.0f},
+               {{0x1.064ed4p-2f, -0x1.d5194ap-2f, -0x1.7f3758p-2f}, 0x1.c400ecp-2f}};
+  m.segments = {{0, 1}};
+  const Shape pieces(m), walk(m, {.rayPieces = false});
+  for (float maxT : {INFINITY, 3.1f}) {
+    const Ray ray{{-0x1.47f7bep+1f, 0x1.b6c252p+0f, 0x1.5b498p-3f},  // the tip - 3 axis
+                  {0x1.90e3eap-1f, -0x1.34f23ap-1f, -0x1.3567b8p-3f},
+                  maxT};
+    for (const Shape* s : {&pieces, &walk}) {
+      const auto h = raycast(*s, ray);
+      ASSERT_TRUE(h) << maxT;
+      EXPECT_NEAR(h->distance, 3.0f, 1e-5f);
+      EXPECT_TRUE(raycastAny(*s, ray));
+    }
+  }
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  int wrongPieces = 0, wrongWalk = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const glm::vec3 tipAt(u(rng), u(rng), u(rng));
+    glm::vec3 axis(u(rng), u(rng), u(rng));
+    if (glm::length(axis) < 0.2f) continue;
+    axis = glm::normalize(axis);
+    SphereMesh cone;
+    cone.spheres = {{tipAt, 0.0f}, {tipAt + (1.0f + 0.3f * u(rng)) * axis, 0.4f + 0.2f * u(rng)}};
+    cone.segments = {{0, 1}};
+    const Ray ray{tipAt - 3.0f * axis, axis};
+    const auto a = raycast(Shape(cone), ray), b = raycast(Shape(cone, {.rayPieces = false}), ray);
+    wrongPieces += !a || std::abs(a->distance - 3.0f) > 1e-5f;
+    wrongWalk += !b || std::abs(b->distance - 3.0f) > 1e-5f;
+  }
+  EXPECT_LE(wrongPieces, wrongWalk);
+  EXPECT_LE(wrongPieces, 20);  // of 2000 (rays this close to an apex graze it)
+  std::printf("pieces wrong on %d, walk on %d of 2000 rays into a tip\n", wrongPieces, wrongWalk);
+}
+
 TEST(RaycastShape, LateralConeAtAZeroRadiusTipAndAtSlopeOne) {
   SphereMesh tip;
   tip.spheres = {{{0, 0, 0}, 0.0f}, {{1, 0, 0}, 0.5f}};
@@ -891,8 +935,7 @@ TEST(RaycastShape, WideBvhIsTheCollapseOfLeastNodeArea) {
       }
     area += bvh.nodes()[0].box.surfaceArea();  // the root, which every ray that meets it enters
     const double least = allLayouts(bvh, 0, 1).back().second;  // the root: always a node
-    EXPECT_NEAR(area, least, 1e-5 * least)
-        << spheres << " spheres, " << nodes.size() << " nodes";
+    EXPECT_NEAR(area, least, 1e-5 * least) << spheres << " spheres, " << nodes.size() << " nodes";
   }
 }
 

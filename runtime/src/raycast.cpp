@@ -169,7 +169,16 @@ inline float lateralEntry(glm::vec3 c0, glm::vec3 axis, float r0, float s, float
   if (viaC ? q == 0.0f : L.A == 0.0f) return kInf;  // a tangent line, or no second root
   const float l = viaC ? L.C / q : q / L.A;
   const float xl = L.x0 + l * L.dx;
-  return xl >= bandLo && xl <= bandHi && r0 + s * xl >= 0.0f ? l : kInf;
+  if (!(xl >= bandLo && xl <= bandHi)) return kInf;
+  if (r0 + s * xl >= 0.0f) return l;
+  // In the band but just off the nappe: a line through a zero-radius tip has a double root at the
+  // apex, which rounding can split across it (one root at g = 0, the other at g = -4e-8); then
+  // the other root, if it is on the nappe, is the tip itself. Any in-band root on the nappe is a
+  // point of the solid, so it never comes before the first hit.
+  if (viaC ? L.A == 0.0f : q == 0.0f) return kInf;
+  const float other = viaC ? q / L.A : L.C / q;
+  const float xo = L.x0 + other * L.dx;
+  return xo >= bandLo && xo <= bandHi && r0 + s * xo >= 0.0f ? other : kInf;
 }
 
 inline void coneCrossings(const RoundConeData& k, uint8_t i, glm::vec3 o, glm::vec3 d,
