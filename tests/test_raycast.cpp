@@ -888,6 +888,26 @@ TEST(RaycastShape, WideBvhHoldsEveryPrimitiveOnce) {
     }
     for (int c : seen) EXPECT_EQ(c, 1);
     for (size_t i = 1; i < nodes.size(); ++i) EXPECT_EQ(parents[i], 1);
+    // The boundary pieces' tree likewise: each piece in one lane, every node but the root once a
+    // child (the least-area test sees only the node lanes).
+    const auto& pieceNodes = shape.pieceNodes();
+    std::vector<int> pieceSeen(shape.rayPieces().size(), 0), pieceParents(pieceNodes.size(), 0);
+    for (const WideNode& n : pieceNodes) {
+      ASSERT_GE(n.count, 1u);
+      ASSERT_LE(n.count, 8u);
+      for (uint32_t l = 0; l < n.count; ++l) {
+        const uint32_t c = n.child[l];
+        if (c & kWidePrimitive) {
+          ASSERT_LT(c & ~kWidePrimitive, pieceSeen.size());
+          ++pieceSeen[c & ~kWidePrimitive];
+        } else {
+          ASSERT_LT(c, pieceNodes.size());
+          ++pieceParents[c];
+        }
+      }
+    }
+    for (int c : pieceSeen) EXPECT_EQ(c, 1);
+    for (size_t i = 1; i < pieceNodes.size(); ++i) EXPECT_EQ(pieceParents[i], 1);
   }
 }
 
