@@ -1055,9 +1055,10 @@ __attribute__((target("avx"))) unsigned wideSlabAvx(const WideNode& n, const Pre
 }
 #endif
 
+template <bool kAvx = false>
 unsigned wideSlab(const WideNode& n, const PreparedRay& r, float tmax, float* tn) {
 #if SPHEREMESH_RAY_AVX
-  if (kCpuHasAvx) return wideSlabAvx(n, r, tmax, tn);
+  if (kAvx || kCpuHasAvx) return wideSlabAvx(n, r, tmax, tn);
 #endif
   unsigned mask = 0;
 #if defined(__SSE2__)
@@ -1221,7 +1222,9 @@ glm::vec3 pieceHitNormal(const Primitive& prim, const RayPiece& pc, glm::vec3 p)
 // eight-wide BVH, each piece solved as soon as its box is met; of equal crossings both solved, the
 // piece of the lower primitive, then the lower piece, wins (a box whose rounded entry lies just
 // past an equal crossing is not opened, so a tie can still depend on the visit order).
-uint32_t piecesFirstHit(const Shape& shape, const PreparedRay& r, bool any, float& best) {
+template <bool kAvx>
+inline uint32_t piecesFirstHitImpl(const Shape& shape, const PreparedRay& r, bool any,
+                                   float& best) {
   const std::vector<WideNode>& wide = shape.pieceNodes();
   const std::vector<RayPiece>& pieces = shape.rayPieces();
   uint32_t winner = kNoPrimitive;
@@ -1238,7 +1241,7 @@ uint32_t piecesFirstHit(const Shape& shape, const PreparedRay& r, bool any, floa
     if (tnode <= best) {
       const WideNode& n = wide[node];
       alignas(32) float tn[8];
-      unsigned mask = wideSlab(n, r, best, tn) & ((1u << n.count) - 1u);
+      unsigned mask = wideSlab<kAvx>(n, r, best, tn) & ((1u << n.count) - 1u);
       Entry next[8];
       int count = 0;
       for (; mask; mask &= mask - 1) {
@@ -1276,6 +1279,23 @@ uint32_t piecesFirstHit(const Shape& shape, const PreparedRay& r, bool any, floa
     tnode = stack[top].t;
   }
   return winner;
+}
+
+#if SPHEREMESH_RAY_AVX
+// The piece walk compiled for AVX (VEX encodings, no FMA, so the same values), with the node test
+// inlined: chosen once per ray where the CPU has AVX.
+__attribute__((target("avx"), flatten)) uint32_t piecesFirstHitAvx(const Shape& shape,
+                                                                   const PreparedRay& r, bool any,
+                                                                   float& best) {
+  return piecesFirstHitImpl<true>(shape, r, any, best);
+}
+#endif
+
+uint32_t piecesFirstHit(const Shape& shape, const PreparedRay& r, bool any, float& best) {
+#if SPHEREMESH_RAY_AVX
+  if (kCpuHasAvx) return piecesFirstHitAvx(shape, r, any, best);
+#endif
+  return piecesFirstHitImpl<false>(shape, r, any, best);
 }
 
 // Whether the ray takes the piece walk: the shape has pieces and the origin is outside its bounds
