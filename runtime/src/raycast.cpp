@@ -1170,10 +1170,12 @@ inline bool outsideBox(const Aabb& box, glm::vec3 o, float margin) {
          (o.x > box.max.x + margin) | (o.y > box.max.y + margin) | (o.z > box.max.z + margin);
 }
 
-// Where the ray enters the solid through piece @p pc at t >= 0, or infinity. From an origin
-// outside the solid (the piece walk's rays) the first hit is an entry into some primitive, so a
-// crossing where the ray leaves the piece's primitive (the later root of a sphere, the exit root
-// of a cone, a face whose outward normal faces along the ray) can never be it and is not solved.
+// Where the ray enters the solid through piece @p pc (of kind @p kind) at t >= 0, or infinity.
+// From an origin outside the solid (the piece walk's rays) the first hit is an entry into some
+// primitive, so a crossing where the ray leaves the piece's primitive (the later root of a
+// sphere, the exit root of a cone, a face whose outward normal faces along the ray) can never
+// be it and is not solved.
+template <RayPieceKind kind>
 inline float pieceCrossing(const RayPiece& pc, const PreparedRay& r) {
   // The origin moved next to the primitive's bounding sphere centre, as exactInterval()'s callers
   // move it, so the crossings are theirs. (No bounding-sphere cull: the piece's box, already met,
@@ -1181,22 +1183,17 @@ inline float pieceCrossing(const RayPiece& pc, const PreparedRay& r) {
   const float shift = glm::dot(pc.anchor - r.o, r.d);
   const glm::vec3 o = r.o + shift * r.d;
   float t = kInf;
-  switch (pc.kind) {
-    case RayPieceKind::Sphere: {
-      float t1;
-      if (!sphereRoots(pc.a, pc.r, o, r.d, t, t1)) t = kInf;
-      break;
+  if constexpr (kind == RayPieceKind::Sphere) {
+    float t1;
+    if (!sphereRoots(pc.a, pc.r, o, r.d, t, t1)) t = kInf;
+  } else if constexpr (kind == RayPieceKind::Lateral) {
+    t = lateralEntry(pc.a, pc.u, pc.r, pc.s, pc.c2, pc.bandLo, pc.bandHi, o, r.d);
+  } else {
+    if (glm::dot(pc.n, r.d) < 0.0f) {
+      Crossings x;
+      triangleCrossing(pc.a, pc.u, pc.v, pc.n, o, r.d, 0, x);
+      if (x.any()) t = x.lo;
     }
-    case RayPieceKind::Lateral:
-      t = lateralEntry(pc.a, pc.u, pc.r, pc.s, pc.c2, pc.bandLo, pc.bandHi, o, r.d);
-      break;
-    case RayPieceKind::Face:
-      if (glm::dot(pc.n, r.d) < 0.0f) {
-        Crossings x;
-        triangleCrossing(pc.a, pc.u, pc.v, pc.n, o, r.d, 0, x);
-        if (x.any()) t = x.lo;
-      }
-      break;
   }
   return t + shift >= 0.0f ? t + shift : kInf;
 }
@@ -1241,17 +1238,17 @@ inline uint32_t piecesFirstHitImpl(const Shape& shape, const PreparedRay& r, boo
     if (tnode <= best) {
       const WideNode& n = wide[node];
       alignas(32) float tn[8];
-      unsigned mask = wideSlab<kAvx>(n, r, best, tn) & ((1u << n.count) - 1u);
-      Entry next[8];
-      int count = 0;
-      for (; mask; mask &= mask - 1) {
-        const unsigned lane = unsigned(__builtin_ctz(mask));
-        const uint32_t child = n.child[lane];
-        if (child & kWidePrimitive) {
+      const unsigned mask = wideSlab<kAvx>(n, r, best, tn) & ((1u << n.count) - 1u);
+      // The pieces met, kind by kind (no branch on a lane's kind), each solved when its box is
+      // met and that box's entry is not past the best; then the child nodes, nearest first.
+      bool done = false;
+      auto solve = [&]<RayPieceKind kind>(unsigned lanes) {
+        for (lanes = done ? 0u : lanes; lanes; lanes &= lanes - 1) {
+          const unsigned lane = unsigned(__builtin_ctz(lanes));
           if (tn[lane] > best) continue;
-          const uint32_t k = child & ~kWidePrimitive;
+          const uint32_t k = n.child[lane] & ~kWidePrimitive;
           const RayPiece& pc = pieces[k];
-          const float t = pieceCrossing(pc, r);
+          const float t = pieceCrossing<kind>(pc, r);
           if (t == kInf || t > best) continue;  // a miss, or past the best (maxT may be infinite)
           if (t == best && winner != kNoPrimitive &&
               (pieces[winner].primitive < pc.primitive ||
@@ -1259,12 +1256,23 @@ inline uint32_t piecesFirstHitImpl(const Shape& shape, const PreparedRay& r, boo
             continue;
           best = t;
           winner = k;
-          if (any) return winner;
-          continue;
+          if (any) {
+            done = true;
+            return;
+          }
         }
+      };
+      solve.template operator()<RayPieceKind::Sphere>(mask & n.kinds[0]);
+      solve.template operator()<RayPieceKind::Lateral>(mask & n.kinds[1]);
+      solve.template operator()<RayPieceKind::Face>(mask & n.kinds[2]);
+      if (done) return winner;
+      Entry next[8];
+      int count = 0;
+      for (unsigned m = mask & ~unsigned(n.kinds[0] | n.kinds[1] | n.kinds[2]); m; m &= m - 1) {
+        const unsigned lane = unsigned(__builtin_ctz(m));
         int j = count++;  // insertion by entry, nearest first
         for (; j > 0 && next[j - 1].t > tn[lane]; --j) next[j] = next[j - 1];
-        next[j] = {child, tn[lane]};
+        next[j] = {n.child[lane], tn[lane]};
       }
       if (count > 0) {
         for (int i = count - 1; i >= 1; --i) stack[top++] = next[i];

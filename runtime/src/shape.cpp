@@ -426,6 +426,10 @@ void Shape::buildRayPieces() {
       }
   }
   collapseToWide(Bvh::build(boxes, {.maxLeafSize = 2}), pieceNodes_);
+  for (WideNode& n : pieceNodes_)
+    for (uint32_t l = 0; l < n.count; ++l)
+      if (n.child[l] & kWidePrimitive)
+        n.kinds[int(pieces_[n.child[l] & ~kWidePrimitive].kind)] |= uint8_t(1u << l);
 }
 
 namespace {

@@ -102,6 +102,8 @@ struct alignas(32) WideNode {
   /// Per child: the primitive index with kWidePrimitive set, or the index of a WideNode.
   uint32_t child[8] = {};
   uint32_t count = 0;  ///< Children in use, in lanes [0, count).
+  /// Piece trees: bit l of kinds[k] set when child l is a piece of RayPieceKind k (else 0).
+  uint8_t kinds[3] = {};
 };
 
 /// Flag of WideNode::child for a primitive (clear: a node).
