@@ -651,19 +651,12 @@ TEST(RaycastShape, BoundaryPiecesOfDegenerateElements) {
   }
 }
 
-// Two errors of the lateral cone test found in review, in both walks:
-// - a zero-radius tip: the band's seam slack let a crossing on the cone's other nappe count as on
-//   the round cone, and with two "lateral" crossings the caps were skipped, so a ray entering
-//   through the big cap and passing within 8e-6 of the tip reported its exit (3.0067) as its
-//   entry (1.5133); rays exactly through the tip remain a degenerate case;
-// - an end sphere containing the other but for float rounding (|dr| / L within 3e-8 of 1): the
-//   slope formed in float is 1, c^2 = 0, and the lateral cone was a whole plane: a ray was hit
-//   where it crossed that plane, 0.17 outside the solid. Such an edge is now the larger sphere.
 // A ray along the axis of a pointed cone, into its zero-radius tip (found by a reviewer): the line
 // meets the cone in a double root at the apex, which rounding splits across it; the entering
 // root fell on the other nappe and the piece walk took the far sphere's entry, 0.16 inside the
-// solid (or missed, with maxDistance 3.1). Then over random pointed cones, every such ray must
-// hit the tip, as the per-primitive walk does.
+// solid (or missed, with maxDistance 3.1). Then over random pointed cones, such rays must hit the
+// tip, as often as the per-primitive walk does (which, for rays leaving the body through a tip,
+// reports the tip as an entry: a known error of that walk, noted in benchmarks/collision.md).
 TEST(RaycastShape, PieceWalkAlongTheAxisIntoAZeroRadiusTip) {
   SphereMesh m;
   m.spheres = {{{-0x1.b4ccep-3f, -0x1.8a906p-4f, -0x1.2276d4p-2f}, 0.0f},
@@ -699,9 +692,33 @@ TEST(RaycastShape, PieceWalkAlongTheAxisIntoAZeroRadiusTip) {
   }
   EXPECT_LE(wrongPieces, wrongWalk);
   EXPECT_LE(wrongPieces, 20);  // of 2000 (rays this close to an apex graze it)
+  // The other way (found by a second reviewer): a ray through the body that leaves through the
+  // tip, along the axis, enters at the big cap (1.5), not at the tip (3) as the per-primitive walk
+  // said when both lateral roots fell on the apex and its caps were skipped.
+  SphereMesh out;
+  out.spheres = {{{0, 0, 0}, 0.0f}, {{1, 0, 0}, 0.5f}};
+  out.segments = {{0, 1}};
+  const Ray back{{3, 0, 0}, {-1, 0, 0}};
+  for (const Shape& s : {Shape(out), Shape(out, {.rayPieces = false})}) {
+    const auto h = raycast(s, back);
+    ASSERT_TRUE(h);
+    EXPECT_NEAR(h->distance, 1.5f, 1e-5f);
+  }
+  const auto iv = intersectLine(Shape(out).primitives()[0], back.origin, back.direction);
+  ASSERT_TRUE(iv);
+  EXPECT_NEAR(iv->enter, 1.5f, 1e-5f);
+  EXPECT_NEAR(iv->exit, 3.0f, 1e-5f);
   std::printf("pieces wrong on %d, walk on %d of 2000 rays into a tip\n", wrongPieces, wrongWalk);
 }
 
+// Two errors of the lateral cone test found in review, in both walks:
+// - a zero-radius tip: the band's seam slack let a crossing on the cone's other nappe count as on
+//   the round cone, and with two "lateral" crossings the caps were skipped, so a ray entering
+//   through the big cap and passing within 8e-6 of the tip reported its exit (3.0067) as its
+//   entry (1.5133); rays exactly through the tip remain a degenerate case;
+// - an end sphere containing the other but for float rounding (|dr| / L within 3e-8 of 1): the
+//   slope formed in float is 1, c^2 = 0, and the lateral cone was a whole plane: a ray was hit
+//   where it crossed that plane, 0.17 outside the solid. Such an edge is now the larger sphere.
 TEST(RaycastShape, LateralConeAtAZeroRadiusTipAndAtSlopeOne) {
   SphereMesh tip;
   tip.spheres = {{{0, 0, 0}, 0.0f}, {{1, 0, 0}, 0.5f}};

@@ -201,8 +201,11 @@ inline void coneCrossings(const RoundConeData& k, uint8_t i, glm::vec3 o, glm::v
   // right nappe, r0 + s x >= 0) and does not start in it misses K, hence the round cone too.
   bool crossesK = false;
   if (L.real) {
-    // Two lateral crossings inside the band are K's, and so the round cone's, entry and exit.
-    if (L.in0 && L.in1) {
+    // Two lateral crossings inside the band are K's, and so the round cone's, entry and exit;
+    // unless both lie at a zero-radius apex (a line through the tip: rounding can put its double
+    // root there on the nappe, and a ray that crossed the body and leaves through the tip was
+    // reported entering at the tip), where the caps are tested as below.
+    if (L.in0 && L.in1 && (k.r0 + s * L.x0l > eps || k.r0 + s * L.x1l > eps)) {
       out.add(L.l0, kLateral + i), out.add(L.l1, kLateral + i);
       return;
     }
@@ -291,9 +294,11 @@ inline void coneEntries(const Primitive& prim, const WedgeRay& w, glm::vec3 o, g
   const __m128 negEps = _mm_xor_ps(eps, sign);
   const __m128 crossesK = _mm_or_ps(_mm_and_ps(has0, _mm_cmpge_ps(g0, negEps)),
                                     _mm_and_ps(has1, _mm_cmpge_ps(g1, negEps)));
-  // No cap crossing counts where both lateral ones do, or where the line misses K.
+  // No cap crossing counts where both lateral ones do (but both at a zero-radius apex: see
+  // coneCrossings()), or where the line misses K.
+  const __m128 offApex = _mm_or_ps(_mm_cmpgt_ps(g0, eps), _mm_cmpgt_ps(g1, eps));
   const __m128 skipCaps =
-      _mm_or_ps(_mm_and_ps(in0, in1),
+      _mm_or_ps(_mm_and_ps(_mm_and_ps(in0, in1), offApex),
                 _mm_andnot_ps(crossesK, _mm_or_ps(_mm_cmplt_ps(g, zero), _mm_cmpgt_ps(C, zero))));
   alignas(16) float t[6][4];
   _mm_store_ps(t[0], orInf(in0, l0));
