@@ -29,6 +29,12 @@ endif()
 if(SPHEREMESH_WERROR)
   add_compile_options(-Werror)
 endif()
+# Clang may compute a guarded float operation ahead of its guard (a division behind its test for
+# zero), an exception the source never raises and that the tests' floating-point traps
+# (tests/fp_traps.h) stop on; "maytrap" keeps it from adding such exceptions. GCC does not.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-ffp-exception-behavior=maytrap)
+endif()
 if(SPHEREMESH_FUZZ)
   # Coverage instrumentation for every library the fuzz targets reach, not only the targets'
   # own files: without it libFuzzer mutates almost blind (coverage 25 instead of 1864).
