@@ -877,54 +877,46 @@ TEST(RaycastShape, WideAndBinaryTraversalsAgreeBitForBit) {
   EXPECT_GT(exits, 500);
 }
 
+// Checks that every item of @p tree (items() of them) sits in exactly one lane, and every node
+// but the root is exactly one lane's child; @p lane(node, lane, item) checks an item's lane.
+template <class LaneCheck>
+void expectEachItemOnce(const std::vector<WideNode>& tree, size_t items, LaneCheck&& lane) {
+  std::vector<int> seen(items, 0), parents(tree.size(), 0);
+  for (const WideNode& n : tree) {
+    ASSERT_GE(n.count, 1u);
+    ASSERT_LE(n.count, 8u);
+    for (uint32_t l = 0; l < n.count; ++l) {
+      if (n.child[l] & kWidePrimitive) {
+        const uint32_t p = n.child[l] & ~kWidePrimitive;
+        ASSERT_LT(p, seen.size());
+        ++seen[p];
+        lane(n, l, p);
+      } else {
+        ASSERT_LT(n.child[l], tree.size());
+        ++parents[n.child[l]];
+      }
+    }
+  }
+  for (int c : seen) EXPECT_EQ(c, 1);
+  for (size_t i = 1; i < tree.size(); ++i) EXPECT_EQ(parents[i], 1);
+}
+
 // Every primitive sits in exactly one lane of the wide BVH, inside its lane's box, and every
 // node but the root is some lane's child.
 TEST(RaycastShape, WideBvhHoldsEveryPrimitiveOnce) {
   for (int spheres : {1, 5, 40, 400}) {
     const Shape shape(randomMesh(60 + spheres, spheres));
-    const auto& nodes = shape.wideNodes();
-    std::vector<int> seen(shape.primitives().size(), 0), parents(nodes.size(), 0);
-    for (const WideNode& n : nodes) {
-      ASSERT_GE(n.count, 1u);
-      ASSERT_LE(n.count, 8u);
-      for (uint32_t l = 0; l < n.count; ++l) {
-        if (n.child[l] & kWidePrimitive) {
-          const uint32_t p = n.child[l] & ~kWidePrimitive;
-          ASSERT_LT(p, seen.size());
-          ++seen[p];
-          const Aabb b = bounds(shape.primitives()[p]);
-          for (int a = 0; a < 3; ++a) {
-            EXPECT_LE(n.lo[a][l], b.min[a]);
-            EXPECT_GE(n.hi[a][l], b.max[a]);
-          }
-        } else {
-          ASSERT_LT(n.child[l], nodes.size());
-          ++parents[n.child[l]];
-        }
-      }
-    }
-    for (int c : seen) EXPECT_EQ(c, 1);
-    for (size_t i = 1; i < nodes.size(); ++i) EXPECT_EQ(parents[i], 1);
-    // The boundary pieces' tree likewise: each piece in one lane, every node but the root once a
-    // child (the least-area test sees only the node lanes).
-    const auto& pieceNodes = shape.pieceNodes();
-    std::vector<int> pieceSeen(shape.rayPieces().size(), 0), pieceParents(pieceNodes.size(), 0);
-    for (const WideNode& n : pieceNodes) {
-      ASSERT_GE(n.count, 1u);
-      ASSERT_LE(n.count, 8u);
-      for (uint32_t l = 0; l < n.count; ++l) {
-        const uint32_t c = n.child[l];
-        if (c & kWidePrimitive) {
-          ASSERT_LT(c & ~kWidePrimitive, pieceSeen.size());
-          ++pieceSeen[c & ~kWidePrimitive];
-        } else {
-          ASSERT_LT(c, pieceNodes.size());
-          ++pieceParents[c];
-        }
-      }
-    }
-    for (int c : pieceSeen) EXPECT_EQ(c, 1);
-    for (size_t i = 1; i < pieceNodes.size(); ++i) EXPECT_EQ(pieceParents[i], 1);
+    expectEachItemOnce(shape.wideNodes(), shape.primitives().size(),
+                       [&](const WideNode& n, uint32_t l, uint32_t p) {
+                         const Aabb b = bounds(shape.primitives()[p]);
+                         for (int a = 0; a < 3; ++a) {
+                           EXPECT_LE(n.lo[a][l], b.min[a]);
+                           EXPECT_GE(n.hi[a][l], b.max[a]);
+                         }
+                       });
+    // The boundary pieces' tree likewise (the least-area test sees only the node lanes).
+    expectEachItemOnce(shape.pieceNodes(), shape.rayPieces().size(),
+                       [](const WideNode&, uint32_t, uint32_t) {});
   }
 }
 

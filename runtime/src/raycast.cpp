@@ -174,11 +174,10 @@ inline float lateralEntry(glm::vec3 c0, glm::vec3 axis, float r0, float s, float
   // In the band but just off the nappe: a line through a zero-radius tip has a double root at the
   // apex, which rounding can split across it (one root at g = 0, the other at g = -4e-8); then
   // the other root, if it is on the nappe, is the tip itself. Any in-band root on the nappe is a
-  // point of the solid, so it never comes before the first hit.
-  if (viaC ? L.A == 0.0f : q == 0.0f) return kInf;
-  const float other = viaC ? q / L.A : L.C / q;
-  const float xo = L.x0 + other * L.dx;
-  return xo >= bandLo && xo <= bandHi && r0 + s * xo >= 0.0f ? other : kInf;
+  // point of the solid, so it never comes before the first hit. (lateralRoots() forms and checks
+  // both roots exactly as here.)
+  const LateralRoots both = lateralRoots(c0, axis, r0, s, c2, bandLo, bandHi, o, d);
+  return viaC ? (both.in0 ? both.l0 : kInf) : (both.in1 ? both.l1 : kInf);
 }
 
 inline void coneCrossings(const RoundConeData& k, uint8_t i, glm::vec3 o, glm::vec3 d,
