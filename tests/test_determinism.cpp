@@ -44,7 +44,7 @@ TEST(Determinism, RigidSceneHashIsPinned) {
   uint64_t a = run(sm::demo::Scene::Rigid, 120), b = run(sm::demo::Scene::Rigid, 120);
   std::printf("rigid hash %016llx\n", (unsigned long long)a);
   EXPECT_EQ(a, b);
-  EXPECT_EQ(a, 0xdee21e49bc0c23acull);  // re-pinned: mass splitting within a contact group
+  EXPECT_EQ(a, 0x016c120db31710e1ull);  // re-pinned: static friction since the step start
 }
 
 TEST(Determinism, DifferentInputGivesADifferentHash) {

@@ -443,6 +443,8 @@ PhysicsWorld::PhysicsWorld(const PhysicsSettings& settings)
   if (!(s.groundRestitution >= 0.0f && s.groundRestitution <= 1.0f))
     throw Error("world: groundRestitution must be in [0, 1]");
   if (!nonNeg(s.contactMargin)) throw Error("world: contactMargin must be finite and >= 0");
+  if (!nonNeg(s.maxSeparationSpeed))
+    throw Error("world: maxSeparationSpeed must be finite and >= 0");
   if (!(s.maxLinearSpeed > 0.0f) || !(s.maxAngularSpeed > 0.0f) ||
       !std::isfinite(s.maxLinearSpeed) || !std::isfinite(s.maxAngularSpeed))
     throw Error("world: speed caps must be finite and > 0");
@@ -527,6 +529,12 @@ void PhysicsWorld::step() {
   const float dt = settings_.timeStep;
   const float h = dt / float(settings_.substeps);
   stats_ = {};
+  stepStartPosition_.resize(bodies_.size());
+  stepStartOrientation_.resize(bodies_.size());
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    stepStartPosition_[i] = bodies_[i].position;
+    stepStartOrientation_[i] = bodies_[i].orientation;
+  }
   updateColliders(dt);
   detectBodyContacts(dt);
   detectParticleContacts(dt);
@@ -540,7 +548,7 @@ void PhysicsWorld::step() {
     refreshInverseInertia();
     for (Cloth& c : cloths_) c.integrateSubstep(settings_.gravity, h);
     for (Cloth& c : cloths_) c.solveSubstep(h);
-    solveBodyContacts(h, dt - float(s + 1) * h);
+    solveBodyContacts(dt - float(s + 1) * h);
     solveParticleContacts(h, dt - float(s + 1) * h);
     updateBodyVelocities(h);
     for (Cloth& c : cloths_) c.velocitySubstep(h, settings_.maxLinearSpeed);
@@ -1265,7 +1273,7 @@ void PhysicsWorld::refreshInverseInertia() {
   }
 }
 
-void PhysicsWorld::solveBodyContacts(float h, float remaining) {
+void PhysicsWorld::solveBodyContacts(float remaining) {
   const glm::mat3 zeroInertia(0.0f);
   std::vector<ActiveContact>& active = activeContacts_;
   const glm::vec3 gn = settings_.groundNormal;
@@ -1389,17 +1397,24 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       const glm::mat3& iA = inverseInertia_[c.a];
       const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
       // Static friction (section 3.5): undo the relative tangential motion of the contact points
-      // over the substep while the needed multiplier stays within the friction cone.
-      // The body point at rA now (R localA = rA, so no turn is needed) against where that body
-      // point was at the start of the substep (a deforming surface moved h v_surface).
+      // while the needed multiplier stays within the friction cone. The motion is taken since
+      // the start of the step, not of the substep: what later corrections of the other
+      // contacts pushed a sticking point along (the next substep's normal corrections of a
+      // body's other contacts, say) is undone too, where per substep it stayed and added up to
+      // a creep (three stars dropped on one another: a body still moving after 5 s in 76 of
+      // 120 drops, 37 now). The body point at rA now (R localA = rA, so no turn is needed)
+      // against where that body point was at the start of the step (a deforming surface moved
+      // v_surface times the time since).
       glm::vec3 localA = glm::conjugate(a.orientation) * rA;
-      glm::vec3 movedA = (a.position + rA) - (a.previousPosition + a.previousOrientation * localA);
+      glm::vec3 movedA = (a.position + rA) -
+                         (stepStartPosition_[g.a] + stepStartOrientation_[g.a] * localA);
       glm::vec3 movedB(0.0f);
       if (b) {
         glm::vec3 localB = glm::conjugate(b->orientation) * rB;
-        movedB = (b->position + rB) - (b->previousPosition + b->previousOrientation * localB);
+        movedB = (b->position + rB) -
+                 (stepStartPosition_[g.b] + stepStartOrientation_[g.b] * localB);
       } else if (deforming) {
-        movedB = h * c.surfaceVelocity;
+        movedB = (settings_.timeStep - remaining) * c.surfaceVelocity;
       }
       glm::vec3 dp = movedA - movedB;
       glm::vec3 dpt = dp - glm::dot(dp, n) * n;
@@ -1553,7 +1568,20 @@ void PhysicsWorld::solveBodyVelocities(float h) {
       }
       float e = std::abs(c.vnBefore) <= restThreshold ? 0.0f : c.restitution;
       float vn = glm::dot(n, relative());
-      float dvn = -vn + std::max(-e * c.vnBefore, 0.0f);
+      // Up to the restitution target, and down to it only from above the separation speed
+      // limit: a contact impulse that pulls the bodies together (a resting corner that the
+      // body's turn lifts, set back to vn = 0) turned bodies about their other contacts, and
+      // resting stacks crept (three stars dropped on one another: a body still moving after 5 s
+      // in 37 of 120 drops with the target alone, 17 now; the pile's median speed at 10 s 5.3
+      // -> 3.6 mm/s); the limit takes the push-out of an overlap down to it (without it bodies
+      // created overlapping flew apart, energy grew).
+      const float target = std::max(-e * c.vnBefore, 0.0f);
+      float dvn = 0.0f;
+      if (vn < target) {
+        dvn = target - vn;
+      } else if (vn > std::max(target, settings_.maxSeparationSpeed)) {
+        dvn = std::max(target, settings_.maxSeparationSpeed) - vn;
+      }
       const Lever nA = lever(a, iA, c.rA, n), nB = b ? lever(*b, iB, c.rB, n) : Lever{};
       float w = nA.w + nB.w;
       if (w > 0.0f && dvn != 0.0f) apply(nA, nB, dvn / w);

@@ -75,6 +75,10 @@ struct PhysicsSettings {
   float groundDynamicFriction = 0.4f;        ///< Coefficient, combined with the body's.
   float groundRestitution = 0.0f;            ///< Combined with the body's (the larger wins).
   float contactMargin = 0.01f;               ///< Extra speculative detection distance, m, >= 0.
+  /// Speed, m/s, >= 0, that two bodies touching in a substep may separate at after it without
+  /// being slowed (faster, from pushing an overlap apart, is cut to it); below it the contact
+  /// velocity solve only pushes.
+  float maxSeparationSpeed = 0.05f;
   /// Speed caps, m/s and rad/s: no body or particle moves faster, which keeps any input finite
   /// and bounds tunnelling: a body is caught by a surface it approaches at up to maxLinearSpeed
   /// since detection looks |v| dt ahead.
@@ -212,7 +216,7 @@ class PhysicsWorld {
   void detectParticleContacts(float dt);
   void integrateBodies(float h);
   void refreshInverseInertia();
-  void solveBodyContacts(float h, float remaining);
+  void solveBodyContacts(float remaining);
   void solveParticleContacts(float h, float remaining);
   void updateBodyVelocities(float h);
   void solveBodyVelocities(float h);
@@ -230,6 +234,8 @@ class PhysicsWorld {
   std::vector<PlaneContact> planeContacts_;
   std::vector<std::vector<ParticleHint>> particleHints_;
   std::vector<std::vector<uint32_t>> bodyCandidates_, colliderCandidates_;
+  std::vector<glm::vec3> stepStartPosition_;     // per body, at the start of the step
+  std::vector<glm::quat> stepStartOrientation_;  // per body, at the start of the step
   std::vector<glm::mat3> inverseInertia_;  // per body, world frame, this substep
   std::vector<Contact> colliderContacts_;  // scratch: a body against a deforming collider's shape
   struct ActiveContact {
