@@ -44,7 +44,7 @@ TEST(Determinism, RigidSceneHashIsPinned) {
   uint64_t a = run(sm::demo::Scene::Rigid, 120), b = run(sm::demo::Scene::Rigid, 120);
   std::printf("rigid hash %016llx\n", (unsigned long long)a);
   EXPECT_EQ(a, b);
-  EXPECT_EQ(a, 0x016c120db31710e1ull);  // re-pinned: static friction since the step start
+  EXPECT_EQ(a, 0x81db2fa4c35a750cull);  // re-pinned: one inverse inertia per substep
 }
 
 TEST(Determinism, DifferentInputGivesADifferentHash) {

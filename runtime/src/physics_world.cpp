@@ -338,6 +338,10 @@ struct PhysicsWorld::RigidContact {
   float staticFriction = 0.0f, dynamicFriction = 0.0f, restitution = 0.0f;
   // Substep state of the last position solve.
   glm::vec3 n{0.0f}, rA{0.0f}, rB{0.0f};
+  // The normal's levers at rA and rB (Lever::turn of each body) and their summed w, from the
+  // first evaluation of the substep: reused by the velocity solve.
+  glm::vec3 turnA{0.0f}, turnB{0.0f};
+  float wN = 0.0f;
   float lambda = 0.0f, vnBefore = 0.0f;
   bool touched = false;
 };
@@ -542,9 +546,10 @@ void PhysicsWorld::step() {
   for (Cloth& c : cloths_) c.beginStep();
   for (int s = 0; s < settings_.substeps; ++s) {
     integrateBodies(h);
-    // World inverse inertia once per body for the position solve, at the predicted pose (the
-    // contacts' own small turns within the substep are not fed back into it), and again at
-    // the final pose for the velocity solve, which does not turn bodies.
+    // World inverse inertia once per body for the position and velocity solves, at the
+    // predicted pose (the contacts' own small turns within the substep are not fed back into
+    // it), so that a contact's normal levers are computed once per substep for both
+    // (RigidContact::turnA).
     refreshInverseInertia();
     for (Cloth& c : cloths_) c.integrateSubstep(settings_.gravity, h);
     for (Cloth& c : cloths_) c.solveSubstep(h);
@@ -552,7 +557,6 @@ void PhysicsWorld::step() {
     solveParticleContacts(h, dt - float(s + 1) * h);
     updateBodyVelocities(h);
     for (Cloth& c : cloths_) c.velocitySubstep(h, settings_.maxLinearSpeed);
-    refreshInverseInertia();
     solveBodyVelocities(h);
   }
   for (Cloth& c : cloths_) c.endStep();
@@ -1362,8 +1366,11 @@ void PhysicsWorld::solveBodyContacts(float remaining) {
         c.vnBefore = glm::dot(n, pointVelocity(a, rA) - vB);
       }
       const Lever nA = lever(a, iA, rA, n), nB = b ? lever(*b, iB, rB, n) : Lever{};
-      if (!(nA.w + nB.w > 0.0f)) continue;
-      float lambda = share * d / (nA.w + nB.w);
+      c.turnA = nA.turn;
+      c.turnB = nB.turn;
+      c.wN = nA.w + nB.w;
+      if (!(c.wN > 0.0f)) continue;
+      float lambda = share * d / c.wN;
       applyPositionImpulse(a, nA, lambda);
       if (b) applyPositionImpulse(*b, nB, -lambda);
       c.lambda = lambda;
@@ -1582,9 +1589,8 @@ void PhysicsWorld::solveBodyVelocities(float h) {
       } else if (vn > std::max(target, settings_.maxSeparationSpeed)) {
         dvn = std::max(target, settings_.maxSeparationSpeed) - vn;
       }
-      const Lever nA = lever(a, iA, c.rA, n), nB = b ? lever(*b, iB, c.rB, n) : Lever{};
-      float w = nA.w + nB.w;
-      if (w > 0.0f && dvn != 0.0f) apply(nA, nB, dvn / w);
+      if (c.wN > 0.0f && dvn != 0.0f)
+        apply(Lever{n, c.turnA, 0.0f}, Lever{n, c.turnB, 0.0f}, dvn / c.wN);
     }
   }
 }
