@@ -56,7 +56,13 @@ void moveAndTurn(RigidBody& b, glm::vec3 dx, glm::vec3 w) {
   b.sweptDistance += norm1(dx) + norm1(w) * b.boundingRadius;
   b.sweptAngle += norm1(w);
   glm::quat dq(0.0f, w.x, w.y, w.z);
-  b.orientation = glm::normalize(b.orientation + 0.5f * (dq * b.orientation));
+  const glm::quat q = b.orientation + 0.5f * (dq * b.orientation);
+  // A contact's turn is small, so |q|^2 = 1 + delta with delta tiny: one Newton step of
+  // 1 / sqrt (1.5 - 0.5 |q|^2) leaves |q| within 3/8 delta^2 <= 4e-9 of 1 (below float
+  // resolution) without the square root and division that sit in the chain of one body's
+  // corrections; a larger turn is normalised exactly.
+  const float q2 = glm::dot(q, q);
+  b.orientation = std::abs(q2 - 1.0f) < 1e-4f ? q * (1.5f - 0.5f * q2) : glm::normalize(q);
 }
 
 void applyPositionImpulse(RigidBody& b, const glm::mat3& invInertia, glm::vec3 r, glm::vec3 p) {
@@ -1383,16 +1389,13 @@ void PhysicsWorld::solveBodyContacts(float remaining) {
     if (active.size() > 1) {
       for (const auto [ci, d0] : active) {
         RigidContact& c = bodyContacts_[ci];
+        if (!(c.wN > 0.0f)) continue;
         glm::vec3 n, p1, p2(0.0f);
         const float d = depth(c, n, p1, p2);
         if (!(d > 0.0f)) continue;
-        const glm::vec3 rA = p1 - a.position, rB = b ? p2 - b->position : glm::vec3(0.0f);
-        const Lever nA = lever(a, inverseInertia_[c.a], rA, n),
-                    nB = b ? lever(*b, inverseInertia_[c.b], rB, n) : Lever{};
-        if (!(nA.w + nB.w > 0.0f)) continue;
-        const float lambda = d / (nA.w + nB.w);
-        applyPositionImpulse(a, nA, lambda);
-        if (b) applyPositionImpulse(*b, nB, -lambda);
+        const float lambda = d / c.wN;
+        applyPositionImpulse(a, Lever{c.n, c.turnA, 0.0f}, lambda);
+        if (b) applyPositionImpulse(*b, Lever{c.n, c.turnB, 0.0f}, -lambda);
         c.lambda += lambda;
       }
     }
@@ -1413,13 +1416,13 @@ void PhysicsWorld::solveBodyContacts(float remaining) {
       // against where that body point was at the start of the step (a deforming surface moved
       // v_surface times the time since).
       glm::vec3 localA = glm::conjugate(a.orientation) * rA;
-      glm::vec3 movedA = (a.position + rA) -
-                         (stepStartPosition_[g.a] + stepStartOrientation_[g.a] * localA);
+      glm::vec3 movedA =
+          (a.position + rA) - (stepStartPosition_[g.a] + stepStartOrientation_[g.a] * localA);
       glm::vec3 movedB(0.0f);
       if (b) {
         glm::vec3 localB = glm::conjugate(b->orientation) * rB;
-        movedB = (b->position + rB) -
-                 (stepStartPosition_[g.b] + stepStartOrientation_[g.b] * localB);
+        movedB =
+            (b->position + rB) - (stepStartPosition_[g.b] + stepStartOrientation_[g.b] * localB);
       } else if (deforming) {
         movedB = (settings_.timeStep - remaining) * c.surfaceVelocity;
       }

@@ -236,7 +236,7 @@ class PhysicsWorld {
   std::vector<std::vector<uint32_t>> bodyCandidates_, colliderCandidates_;
   std::vector<glm::vec3> stepStartPosition_;     // per body, at the start of the step
   std::vector<glm::quat> stepStartOrientation_;  // per body, at the start of the step
-  std::vector<glm::mat3> inverseInertia_;  // per body, world frame, this substep
+  std::vector<glm::mat3> inverseInertia_;        // per body, world frame, this substep
   std::vector<Contact> colliderContacts_;  // scratch: a body against a deforming collider's shape
   struct ActiveContact {
     uint32_t contact;  // into bodyContacts_
