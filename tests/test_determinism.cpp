@@ -44,7 +44,7 @@ TEST(Determinism, RigidSceneHashIsPinned) {
   uint64_t a = run(sm::demo::Scene::Rigid, 120), b = run(sm::demo::Scene::Rigid, 120);
   std::printf("rigid hash %016llx\n", (unsigned long long)a);
   EXPECT_EQ(a, b);
-  EXPECT_EQ(a, 0xbe3683e6daaac12eull);  // re-pinned: Newton renormalisation of a small turn
+  EXPECT_EQ(a, 0x62f477b1352fa27full);  // re-pinned: Gauss-Seidel contacts, no mass splitting
 }
 
 TEST(Determinism, DifferentInputGivesADifferentHash) {

@@ -154,8 +154,9 @@ std::shared_ptr<const sm::Shape> star() {
 // touching the ground brakes the spin to rest. Oracle: Coulomb friction on a load carried at
 // least at the spoke ends, 0.22 m out, stops a spin of w0 within w0 I / (mu m g 0.22) at most
 // twice over (the hub carries part of it, nearer the axis). With the contacts of the ground
-// solved one after the other, the first lifted the star off the others and carried it alone,
-// and the star turned freely about it: it never stopped (0.01 rad/s for good after landing).
+// solved one after the other and static friction per substep, the first lifted the star off the
+// others and carried it alone, and the star turned freely about it: it never stopped (0.01 rad/s
+// for good after landing).
 TEST(RigidBody, FrictionBrakesAStarSpinningOnTheGround) {
   sm::PhysicsWorld w;
   sm::RigidBodyDef d;

@@ -1023,8 +1023,8 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       // leave dips between them at its surface that a collider part thinner than their spacing
       // slides into (a rod crossed a 10 cm slab). Each primitive pair within the margin gives
       // its contacts (pair_query.h), as a body surface point (a sample of radius 0) against
-      // the collider's surface plane there; where they repeat a sample's contact, the two share
-      // the group's split correction and the sequential pass after it finds the rest resolved.
+      // the collider's surface plane there; where they repeat a sample's contact, the first one
+      // corrected leaves the other resolved.
       colliderContacts_.clear();
       const ShapeInstance placed{b.shape.get(),
                                  {b.orientation, b.shapeToWorld(glm::vec3(0.0f)), 1.0f}};
@@ -1305,12 +1305,14 @@ void PhysicsWorld::solveBodyContacts(float remaining) {
     const float sweptA0 = a.sweptDistance, sweptB0 = b ? b->sweptDistance : 0.0f;
     const float turnB0 = b ? b->sweptAngle : 0.0f;
     float lowest = INFINITY, reachMax = 0.0f;
-    // First every contact of the group at the pose the group starts from, then the corrections
-    // of those in contact, each 1/k of its own for k of them (mass splitting, Tonge et al. 2012):
-    // one after the other, the first contact of a resting face lifts the body off the others, so
-    // it alone carries the load and the friction, and the body turns freely about it (a star on
-    // the ground kept spinning at 0.01 rad/s for good). With one contact the result is the
-    // sequential one.
+    // Each contact measured at the bodies' pose now and corrected at once, one after the other
+    // (Gauss-Seidel, Müller et al. 2020, Algorithm 2). Mass splitting within the group (Tonge et
+    // al. 2012: each of k contacts 1/k of its correction at the group's starting pose, then the
+    // rest one after the other) was needed while static friction undid the slip of a substep
+    // only: the first contact of a resting face lifted the body off the others and carried the
+    // load and the friction alone, and a star on the ground kept spinning. With the slip taken
+    // since the step start it is not (FrictionBrakesAStarSpinningOnTheGround passes without
+    // it), the pile sinks less without it, and each contact is measured once.
     // The depth of contact c at the bodies' pose now, with its normal and points on a and b.
     auto depth = [&](RigidContact& c, glm::vec3& n, glm::vec3& p1, glm::vec3& p2) {
       const bool deforming = c.collider != kGround;
@@ -1336,10 +1338,14 @@ void PhysicsWorld::solveBodyContacts(float remaining) {
       c.lambda = 0.0f;
       const bool deforming = c.collider != kGround;
       if (c.gap > 0.0f && !deforming) {
-        const float closure = m + (c.reach + m) * tB + 1e-4f;
+        // The bound since the snapshot plus what this visit's corrections moved the bodies.
+        const float mNow =
+            m + (a.sweptDistance - sweptA0) + (b ? b->sweptDistance - sweptB0 : 0.0f);
+        const float tNow = tB + (b ? b->sweptAngle - turnB0 : 0.0f);
+        const float closure = mNow + (c.reach + mNow) * tNow + 1e-4f;
         if (closure < c.gap) {
           c.gap -= closure;
-          c.reach += m;
+          c.reach += mNow;
           lowest = std::min(lowest, c.gap);
           reachMax = std::max(reachMax, c.reach);
           continue;
@@ -1354,50 +1360,28 @@ void PhysicsWorld::solveBodyContacts(float remaining) {
       c.n = n;
       c.rA = p1 - a.position;
       c.rB = b ? p2 - b->position : glm::vec3(0.0f);
-      active.push_back({ci, d});
-    }
-    const float share = active.empty() ? 0.0f : 1.0f / float(active.size());
-    for (const auto [ci, d] : active) {
-      RigidContact& c = bodyContacts_[ci];
-      const bool deforming = c.collider != kGround;
-      const glm::vec3 n = c.n, rA = c.rA, rB = c.rB;
       const glm::mat3& iA = inverseInertia_[c.a];
       const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
       // Only restitution reads it (solveBodyVelocities: e = 0 ignores it).
       c.vnBefore = 0.0f;
       if (c.restitution > 0.0f) {
-        const glm::vec3 vB = b           ? pointVelocity(*b, rB)
+        const glm::vec3 vB = b           ? pointVelocity(*b, c.rB)
                              : deforming ? c.surfaceVelocity
                                          : glm::vec3(0.0f);
-        c.vnBefore = glm::dot(n, pointVelocity(a, rA) - vB);
+        c.vnBefore = glm::dot(n, pointVelocity(a, c.rA) - vB);
       }
-      const Lever nA = lever(a, iA, rA, n), nB = b ? lever(*b, iB, rB, n) : Lever{};
+      const Lever nA = lever(a, iA, c.rA, n), nB = b ? lever(*b, iB, c.rB, n) : Lever{};
       c.turnA = nA.turn;
       c.turnB = nB.turn;
       c.wN = nA.w + nB.w;
       if (!(c.wN > 0.0f)) continue;
-      float lambda = share * d / c.wN;
+      const float lambda = d / c.wN;
       applyPositionImpulse(a, nA, lambda);
       if (b) applyPositionImpulse(*b, nB, -lambda);
       c.lambda = lambda;
       c.touched = true;
       g.solved = true;
-    }
-    // Then what the split left, one after the other at the pose now, so that the depth is
-    // resolved as fast as by the sequential solve alone (1/k each left the pile about 1.5-3x
-    // deeper); the friction cone is each contact's whole multiplier.
-    if (active.size() > 1) {
-      for (const auto [ci, d0] : active) {
-        RigidContact& c = bodyContacts_[ci];
-        if (!(c.wN > 0.0f)) continue;
-        glm::vec3 n, p1, p2(0.0f);
-        const float d = depth(c, n, p1, p2);
-        if (!(d > 0.0f)) continue;
-        const float lambda = d / c.wN;
-        applyPositionImpulse(a, Lever{c.n, c.turnA, 0.0f}, lambda);
-        if (b) applyPositionImpulse(*b, Lever{c.n, c.turnB, 0.0f}, -lambda);
-        c.lambda += lambda;
-      }
+      active.push_back({ci, d});
     }
     for (const auto [ci, d] : active) {
       RigidContact& c = bodyContacts_[ci];

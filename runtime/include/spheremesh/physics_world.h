@@ -12,10 +12,10 @@
 /// at detection, moving with the body (Müller et al. 2020, section 3.5). The contacts of one
 /// body against one other thing form a group; a substep skips a contact, or a whole group, when
 /// a bound on the two bodies' relative motion since it was last evaluated shows its gap cannot
-/// have closed (the same result as evaluating it, for less). Within a group the contacts in
-/// contact are first corrected together at the group's starting pose, each by its share (mass
-/// splitting, Tonge et al. 2012), then what is left one after the other, so that every corner of
-/// a resting face carries load and friction; groups are solved one after the other. The
+/// have closed (the same result as evaluating it, for less). Contacts are corrected one after the
+/// other, each measured at the pose its predecessors left (Gauss-Seidel), and static friction
+/// undoes a contact point's tangential slip since the start of the step, so that what the other
+/// contacts' corrections push along is undone too and a resting stack does not creep. The
 /// speculative margin of a pair is the larger of their relative speed and either one's own
 /// speed, times the step (plus their turns).
 ///  - Body vs ground plane: the body's sphere-mesh spheres. The solid is the union of the convex
