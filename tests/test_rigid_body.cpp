@@ -187,7 +187,7 @@ TEST(RigidBody, FrictionBrakesAStarSpinningOnTheGround) {
 // moves more than 3 mm. A single start is no test of it (the pile is chaotic: a change of
 // rounding alone decides whether the second star lands across the first). With static friction
 // measured per substep and the velocity solve pulling separating contacts back to rest, 37 of the
-// 60 drops moved on (stars crept down and slid off one another at 1-10 mm/s); 11 of 60 now. The
+// 60 drops moved on (stars crept down and slid off one another at 1-10 mm/s); 8 of 60 now. The
 // count is itself chaotic (any change of rounding moves it: 4-9 in the first 40 over this session's
 // changes, 17-24 in 120), hence the bound well above it.
 TEST(RigidBody, DroppedStarsComeToRest) {
@@ -216,6 +216,42 @@ TEST(RigidBody, DroppedStarsComeToRest) {
     if (moved > 0.003f) ++moving;
   }
   EXPECT_LE(moving, 20);
+}
+
+// A slab landing flat while sliding forward at 0.5 m/s, from 20 heights a fraction of a substep's
+// fall apart, with static friction high enough to hold it at the impact and no kinetic friction:
+// friction can only brake it. Oracle: Coulomb friction on fixed ground never adds horizontal
+// kinetic energy; and it never reverses the motion, here to within 0.15 m/s (the position-level
+// undo of the last substep's slip overshoots: -0.04 m/s at worst with friction per substep,
+// -0.11 m/s now). With static friction measured from the start of the step for a contact that
+// first touched late in it, the flight before counted as slip and undoing it threw the slab back
+// (-2.5 m/s, 25x the energy, at static friction 5; found in review).
+TEST(RigidBody, LandingSlabIsBrakedNotThrownBack) {
+  for (float mu : {1.0f, 2.0f, 5.0f}) {
+    float lowest = INFINITY, energy = 0.0f;
+    for (int k = 0; k < 20; ++k) {
+      sm::PhysicsSettings s;
+      s.groundStaticFriction = mu;
+      s.groundDynamicFriction = 0.0f;
+      sm::PhysicsWorld w(s);
+      sm::RigidBodyDef d;
+      d.shape = slab(0.4f, 0.4f, 0.05f);
+      d.position = {0, 0.3f + 0.0013f * float(k), 0};
+      d.linearVelocity = {0.5f, -3.0f, 0};
+      d.staticFriction = mu;
+      d.dynamicFriction = 0.0f;
+      d.allowSleep = false;
+      sm::RigidBodyId id = w.createBody(d);
+      for (int i = 0; i < 90; ++i) {
+        w.step();
+        const glm::vec3 v = w.body(id).linearVelocity;
+        lowest = std::min(lowest, v.x);
+        energy = std::max(energy, v.x * v.x + v.z * v.z);
+      }
+    }
+    EXPECT_GT(lowest, -0.15f) << "static friction " << mu;
+    EXPECT_LE(energy, 0.5f * 0.5f * 1.001f) << "static friction " << mu;
+  }
 }
 
 // Two balls falling together, 3 cm apart, one above the other, from 2 m: the lower one stops on
@@ -502,6 +538,11 @@ TEST(RigidBody, BadTimeStepsAreRejectedOrCapped) {
   s = {};
   s.substeps = 0;
   EXPECT_THROW(sm::PhysicsWorld{s}, sm::Error);
+  for (float bad : {-0.01f, NAN, INFINITY}) {
+    s = {};
+    s.maxSeparationSpeed = bad;
+    EXPECT_THROW(sm::PhysicsWorld{s}, sm::Error);
+  }
   sm::PhysicsWorld w;
   sm::RigidBodyId b = drop(w, sphere(0.2f), {0, 1, 0});
   EXPECT_THROW(w.update(NAN), sm::Error);

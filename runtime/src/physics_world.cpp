@@ -344,10 +344,16 @@ struct PhysicsWorld::RigidContact {
   float staticFriction = 0.0f, dynamicFriction = 0.0f, restitution = 0.0f;
   // Substep state of the last position solve.
   glm::vec3 n{0.0f}, rA{0.0f}, rB{0.0f};
-  // The normal's levers at rA and rB (Lever::turn of each body) and their summed w, from the
-  // first evaluation of the substep: reused by the velocity solve.
+  // The normal's levers at rA and rB (Lever::turn of each body) and their summed w, from its
+  // correction in the substep (a contact is measured at most once a substep): reused by the
+  // velocity solve.
   glm::vec3 turnA{0.0f}, turnB{0.0f};
   float wN = 0.0f;
+  // Static friction's reference: the bodies' pose at the start of the substep in which the
+  // contact was first corrected in this step, and that time since the step start.
+  glm::vec3 refXA{0.0f}, refXB{0.0f};
+  glm::quat refQA{1.0f, 0.0f, 0.0f, 0.0f}, refQB{1.0f, 0.0f, 0.0f, 0.0f};
+  float refTime = 0.0f;
   float lambda = 0.0f, vnBefore = 0.0f;
   bool touched = false;
 };
@@ -539,12 +545,6 @@ void PhysicsWorld::step() {
   const float dt = settings_.timeStep;
   const float h = dt / float(settings_.substeps);
   stats_ = {};
-  stepStartPosition_.resize(bodies_.size());
-  stepStartOrientation_.resize(bodies_.size());
-  for (size_t i = 0; i < bodies_.size(); ++i) {
-    stepStartPosition_[i] = bodies_[i].position;
-    stepStartOrientation_[i] = bodies_[i].orientation;
-  }
   updateColliders(dt);
   detectBodyContacts(dt);
   detectParticleContacts(dt);
@@ -559,7 +559,7 @@ void PhysicsWorld::step() {
     refreshInverseInertia();
     for (Cloth& c : cloths_) c.integrateSubstep(settings_.gravity, h);
     for (Cloth& c : cloths_) c.solveSubstep(h);
-    solveBodyContacts(dt - float(s + 1) * h);
+    solveBodyContacts(h, dt - float(s + 1) * h);
     solveParticleContacts(h, dt - float(s + 1) * h);
     updateBodyVelocities(h);
     for (Cloth& c : cloths_) c.velocitySubstep(h, settings_.maxLinearSpeed);
@@ -1264,9 +1264,9 @@ void PhysicsWorld::integrateBodies(float h) {
 }
 
 void PhysicsWorld::refreshInverseInertia() {
-  // R I^-1 R^T is a function of the orientation and of movable() alone: a body that no contact
-  // turned since the last refresh (most of them, for the second refresh of a substep) keeps its
-  // matrix, bit for bit the one that recomputing would give.
+  // R I^-1 R^T is a function of the orientation and of movable() alone: a body whose orientation
+  // did not change since the last refresh (asleep, not turning) keeps its matrix, bit for bit
+  // the one that recomputing would give.
   inverseInertia_.resize(bodies_.size());
   inertiaKey_.resize(bodies_.size(), {~0u, ~0u, ~0u, ~0u});
   for (size_t i = 0; i < bodies_.size(); ++i) {
@@ -1283,9 +1283,8 @@ void PhysicsWorld::refreshInverseInertia() {
   }
 }
 
-void PhysicsWorld::solveBodyContacts(float remaining) {
+void PhysicsWorld::solveBodyContacts(float h, float remaining) {
   const glm::mat3 zeroInertia(0.0f);
-  std::vector<ActiveContact>& active = activeContacts_;
   const glm::vec3 gn = settings_.groundNormal;
   for (ContactGroup& g : contactGroups_) {
     g.solved = false;
@@ -1332,7 +1331,6 @@ void PhysicsWorld::solveBodyContacts(float remaining) {
       if (!b && !deforming) p2 = p1 - (glm::dot(gn, p1) - settings_.groundHeight) * gn;
       return glm::dot(p2 - p1, n);
     };
-    active.clear();
     for (uint32_t ci = g.first; ci < g.end; ++ci) {
       RigidContact& c = bodyContacts_[ci];
       c.lambda = 0.0f;
@@ -1375,51 +1373,74 @@ void PhysicsWorld::solveBodyContacts(float remaining) {
       c.turnB = nB.turn;
       c.wN = nA.w + nB.w;
       if (!(c.wN > 0.0f)) continue;
+      // The first correction of the contact in this step: its static friction's reference is
+      // the bodies' pose at the start of this substep (from the start of the step, a contact
+      // first touching late in it counted the flight before as slip and threw a landing body
+      // back: a slab landing at 0.5 m/s ended at -2.5 m/s, found in review).
+      if (!c.touched) {
+        c.refXA = a.previousPosition;
+        c.refQA = a.previousOrientation;
+        if (b) {
+          c.refXB = b->previousPosition;
+          c.refQB = b->previousOrientation;
+        }
+        c.refTime = settings_.timeStep - remaining - h;
+      }
       const float lambda = d / c.wN;
       applyPositionImpulse(a, nA, lambda);
       if (b) applyPositionImpulse(*b, nB, -lambda);
       c.lambda = lambda;
       c.touched = true;
       g.solved = true;
-      active.push_back({ci, d});
     }
-    for (const auto [ci, d] : active) {
+    for (uint32_t ci = g.first; ci < g.end; ++ci) {
       RigidContact& c = bodyContacts_[ci];
       if (!(c.lambda > 0.0f)) continue;
       const bool deforming = c.collider != kGround;
-      const glm::vec3 n = c.n, rA = c.rA, rB = c.rB;
+      const glm::vec3 n = c.n;
       const glm::mat3& iA = inverseInertia_[c.a];
       const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
-      // Static friction (section 3.5): undo the relative tangential motion of the contact points
-      // while the needed multiplier stays within the friction cone. The motion is taken since
-      // the start of the step, not of the substep: what later corrections of the other
-      // contacts pushed a sticking point along (the next substep's normal corrections of a
-      // body's other contacts, say) is undone too, where per substep it stayed and added up to
-      // a creep (three stars dropped on one another: a body still moving after 5 s in 76 of
-      // 120 drops, 37 now). The body point at rA now (R localA = rA, so no turn is needed)
-      // against where that body point was at the start of the step (a deforming surface moved
-      // v_surface times the time since).
-      glm::vec3 localA = glm::conjugate(a.orientation) * rA;
-      glm::vec3 movedA =
-          (a.position + rA) - (stepStartPosition_[g.a] + stepStartOrientation_[g.a] * localA);
+      // Static friction (section 3.5), after the group's normal corrections: undo the relative
+      // tangential motion of the contact points while the needed multiplier stays within the
+      // friction cone. The motion is taken since the reference (the contact's first touch in
+      // this step, or its last substep of sliding), not since the start of the substep: what the
+      // other contacts' corrections pushed a sticking point along in the substeps since (the
+      // normal corrections of a body's other contacts, say) is undone too, where per substep it
+      // stayed and added up to a creep (three stars dropped on one another: a body still moving
+      // after 5 s in 76 of 120 drops, 15 now). The body point at rA now (R localA = rA, so no
+      // turn is needed) against where that body point was at the reference (a deforming surface
+      // moved v_surface times the time since).
+      const glm::vec3 rA = c.rA, rB = c.rB;
+      const glm::vec3 localA = glm::conjugate(a.orientation) * rA;
+      const glm::vec3 movedA = (a.position + rA) - (c.refXA + c.refQA * localA);
       glm::vec3 movedB(0.0f);
       if (b) {
-        glm::vec3 localB = glm::conjugate(b->orientation) * rB;
-        movedB =
-            (b->position + rB) - (stepStartPosition_[g.b] + stepStartOrientation_[g.b] * localB);
+        const glm::vec3 localB = glm::conjugate(b->orientation) * rB;
+        movedB = (b->position + rB) - (c.refXB + c.refQB * localB);
       } else if (deforming) {
-        movedB = (settings_.timeStep - remaining) * c.surfaceVelocity;
+        movedB = (settings_.timeStep - remaining - c.refTime) * c.surfaceVelocity;
       }
-      glm::vec3 dp = movedA - movedB;
-      glm::vec3 dpt = dp - glm::dot(dp, n) * n;
-      float len = glm::length(dpt);
+      const glm::vec3 dp = movedA - movedB;
+      const glm::vec3 dpt = dp - glm::dot(dp, n) * n;
+      const float len = glm::length(dpt);
       if (len <= 1e-9f) continue;
-      glm::vec3 t = dpt / len;
+      const glm::vec3 t = dpt / len;
       const Lever tA = lever(a, iA, rA, t), tB = b ? lever(*b, iB, rB, t) : Lever{};
-      float lambdaT = len / (tA.w + tB.w);
+      const float lambdaT = len / (tA.w + tB.w);
       if (lambdaT < c.staticFriction * c.lambda) {
         applyPositionImpulse(a, tA, -lambdaT);
         if (b) applyPositionImpulse(*b, tB, lambdaT);
+      } else {
+        // Sliding: the points that meet now are the reference from here on, so that a contact
+        // that sticks later undoes only the slip since (all of it at once, from the first
+        // touch, threw a landing slab back at up to half its speed).
+        c.refXA = a.position;
+        c.refQA = a.orientation;
+        if (b) {
+          c.refXB = b->position;
+          c.refQB = b->orientation;
+        }
+        c.refTime = settings_.timeStep - remaining;
       }
     }
     g.xA = a.position;
@@ -1565,10 +1586,10 @@ void PhysicsWorld::solveBodyVelocities(float h) {
       // Up to the restitution target, and down to it only from above the separation speed
       // limit: a contact impulse that pulls the bodies together (a resting corner that the
       // body's turn lifts, set back to vn = 0) turned bodies about their other contacts, and
-      // resting stacks crept (three stars dropped on one another: a body still moving after 5 s
-      // in 37 of 120 drops with the target alone, 17 now; the pile's median speed at 10 s 5.3
-      // -> 3.6 mm/s); the limit takes the push-out of an overlap down to it (without it bodies
-      // created overlapping flew apart, energy grew).
+      // resting stacks crept (when introduced: three stars dropped on one another, a body still
+      // moving after 5 s in 37 of 120 drops with the target alone, 17 with the limit; the
+      // pile's median speed at 10 s 5.3 -> 3.6 mm/s); the limit takes the push-out of an overlap
+      // down to it (without it bodies created overlapping flew apart, energy grew).
       const float target = std::max(-e * c.vnBefore, 0.0f);
       float dvn = 0.0f;
       if (vn < target) {

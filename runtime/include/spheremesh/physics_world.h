@@ -75,9 +75,11 @@ struct PhysicsSettings {
   float groundDynamicFriction = 0.4f;        ///< Coefficient, combined with the body's.
   float groundRestitution = 0.0f;            ///< Combined with the body's (the larger wins).
   float contactMargin = 0.01f;               ///< Extra speculative detection distance, m, >= 0.
-  /// Speed, m/s, >= 0, that two bodies touching in a substep may separate at after it without
-  /// being slowed (faster, from pushing an overlap apart, is cut to it); below it the contact
-  /// velocity solve only pushes.
+  /// Speed, m/s, >= 0, that a body and what it touched in a substep (a body, the ground, a
+  /// collider) may separate at after it without being slowed; faster, as from pushing an overlap
+  /// apart, is cut to it (or to the restitution target when that is higher). Below it the
+  /// contact velocity solve only pushes; 0 brings every touching contact to rest (or to its
+  /// bounce), which lets resting stacks creep.
   float maxSeparationSpeed = 0.05f;
   /// Speed caps, m/s and rad/s: no body or particle moves faster, which keeps any input finite
   /// and bounds tunnelling: a body is caught by a surface it approaches at up to maxLinearSpeed
@@ -216,7 +218,7 @@ class PhysicsWorld {
   void detectParticleContacts(float dt);
   void integrateBodies(float h);
   void refreshInverseInertia();
-  void solveBodyContacts(float remaining);
+  void solveBodyContacts(float h, float remaining);
   void solveParticleContacts(float h, float remaining);
   void updateBodyVelocities(float h);
   void solveBodyVelocities(float h);
@@ -234,15 +236,8 @@ class PhysicsWorld {
   std::vector<PlaneContact> planeContacts_;
   std::vector<std::vector<ParticleHint>> particleHints_;
   std::vector<std::vector<uint32_t>> bodyCandidates_, colliderCandidates_;
-  std::vector<glm::vec3> stepStartPosition_;     // per body, at the start of the step
-  std::vector<glm::quat> stepStartOrientation_;  // per body, at the start of the step
-  std::vector<glm::mat3> inverseInertia_;        // per body, world frame, this substep
+  std::vector<glm::mat3> inverseInertia_;  // per body, world frame, this substep
   std::vector<Contact> colliderContacts_;  // scratch: a body against a deforming collider's shape
-  struct ActiveContact {
-    uint32_t contact;  // into bodyContacts_
-    float depth;       // at its group's starting pose
-  };
-  std::vector<ActiveContact> activeContacts_;  // scratch: one group's contacts in contact
   std::vector<glm::uvec4> inertiaKey_;  // per body, the orientation's bits (0: immovable) it is for
   std::map<std::tuple<const Shape*, float, int>,
            std::pair<std::shared_ptr<const Shape>, MassProperties>>
