@@ -44,7 +44,7 @@ TEST(Determinism, RigidSceneHashIsPinned) {
   uint64_t a = run(sm::demo::Scene::Rigid, 120), b = run(sm::demo::Scene::Rigid, 120);
   std::printf("rigid hash %016llx\n", (unsigned long long)a);
   EXPECT_EQ(a, b);
-  EXPECT_EQ(a, 0x275a6643dcc5b5eeull);  // re-pinned: static friction from the first touch or last slide
+  EXPECT_EQ(a, 0x8b799eed9e501161ull);  // re-pinned: static friction from the touch or the last slide
 }
 
 TEST(Determinism, DifferentInputGivesADifferentHash) {

@@ -187,9 +187,9 @@ TEST(RigidBody, FrictionBrakesAStarSpinningOnTheGround) {
 // moves more than 3 mm. A single start is no test of it (the pile is chaotic: a change of
 // rounding alone decides whether the second star lands across the first). With static friction
 // measured per substep and the velocity solve pulling separating contacts back to rest, 37 of the
-// 60 drops moved on (stars crept down and slid off one another at 1-10 mm/s); 8 of 60 now. The
+// 60 drops moved on (stars crept down and slid off one another at 1-10 mm/s); 9 of 60 now. The
 // count is itself chaotic (any change of rounding moves it: 4-9 in the first 40 over this session's
-// changes, 17-24 in 120), hence the bound well above it.
+// changes, 15-24 in 120), hence the bound well above it.
 TEST(RigidBody, DroppedStarsComeToRest) {
   int moving = 0;
   for (int k = 0; k < 60; ++k) {

@@ -349,13 +349,15 @@ struct PhysicsWorld::RigidContact {
   // velocity solve.
   glm::vec3 turnA{0.0f}, turnB{0.0f};
   float wN = 0.0f;
-  // Static friction's reference: the bodies' pose at the start of the substep in which the
-  // contact was first corrected in this step, and that time since the step start.
+  // Static friction's reference: the bodies' pose at the start of the substep in which this
+  // touch was first corrected (moved to the pose then whenever it slides), and that time since
+  // the step start.
   glm::vec3 refXA{0.0f}, refXB{0.0f};
   glm::quat refQA{1.0f, 0.0f, 0.0f, 0.0f}, refQB{1.0f, 0.0f, 0.0f, 0.0f};
   float refTime = 0.0f;
   float lambda = 0.0f, vnBefore = 0.0f;
   bool touched = false;
+  bool referenced = false;  // refXA... hold the pose of its present touch (unset while apart)
 };
 
 // The contacts [first, end) of one body against one other body, the ground or one deforming
@@ -1310,8 +1312,9 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
     // rest one after the other) was needed while static friction undid the slip of a substep
     // only: the first contact of a resting face lifted the body off the others and carried the
     // load and the friction alone, and a star on the ground kept spinning. With the slip taken
-    // since the step start it is not (FrictionBrakesAStarSpinningOnTheGround passes without
-    // it), the pile sinks less without it, and each contact is measured once.
+    // over the substeps since the contact's reference (below) it is not
+    // (FrictionBrakesAStarSpinningOnTheGround passes without it), the pile sinks less without
+    // it, and each contact is measured once.
     // The depth of contact c at the bodies' pose now, with its normal and points on a and b.
     auto depth = [&](RigidContact& c, glm::vec3& n, glm::vec3& p1, glm::vec3& p2) {
       const bool deforming = c.collider != kGround;
@@ -1342,6 +1345,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
         const float tNow = tB + (b ? b->sweptAngle - turnB0 : 0.0f);
         const float closure = mNow + (c.reach + mNow) * tNow + 1e-4f;
         if (closure < c.gap) {
+          c.referenced = false;
           c.gap -= closure;
           c.reach += mNow;
           lowest = std::min(lowest, c.gap);
@@ -1354,7 +1358,10 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       c.gap = -d;
       lowest = std::min(lowest, c.gap);
       reachMax = std::max(reachMax, c.reach);
-      if (!(d > 0.0f)) continue;
+      if (!(d > 0.0f)) {
+        c.referenced = false;
+        continue;
+      }
       c.n = n;
       c.rA = p1 - a.position;
       c.rB = b ? p2 - b->position : glm::vec3(0.0f);
@@ -1373,11 +1380,13 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       c.turnB = nB.turn;
       c.wN = nA.w + nB.w;
       if (!(c.wN > 0.0f)) continue;
-      // The first correction of the contact in this step: its static friction's reference is
-      // the bodies' pose at the start of this substep (from the start of the step, a contact
-      // first touching late in it counted the flight before as slip and threw a landing body
-      // back: a slab landing at 0.5 m/s ended at -2.5 m/s, found in review).
-      if (!c.touched) {
+      // The first correction of this touch (the first in the step, or the first since the
+      // contact was last found apart): its static friction's reference is the bodies' pose at
+      // the start of this substep (from the start of the step, a contact first touching late in
+      // it counted the flight before as slip and threw a landing body back: a slab landing at
+      // 0.5 m/s ended at -2.5 m/s, found in review).
+      if (!c.referenced) {
+        c.referenced = true;
         c.refXA = a.previousPosition;
         c.refQA = a.previousOrientation;
         if (b) {
@@ -1407,7 +1416,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       // other contacts' corrections pushed a sticking point along in the substeps since (the
       // normal corrections of a body's other contacts, say) is undone too, where per substep it
       // stayed and added up to a creep (three stars dropped on one another: a body still moving
-      // after 5 s in 76 of 120 drops, 15 now). The body point at rA now (R localA = rA, so no
+      // after 5 s in 76 of 120 drops, 16 now). The body point at rA now (R localA = rA, so no
       // turn is needed) against where that body point was at the reference (a deforming surface
       // moved v_surface times the time since).
       const glm::vec3 rA = c.rA, rB = c.rB;

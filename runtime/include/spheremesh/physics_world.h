@@ -14,8 +14,9 @@
 /// a bound on the two bodies' relative motion since it was last evaluated shows its gap cannot
 /// have closed (the same result as evaluating it, for less). Contacts are corrected one after the
 /// other, each measured at the pose its predecessors left (Gauss-Seidel), and static friction
-/// undoes a contact point's tangential slip since the start of the step, so that what the other
-/// contacts' corrections push along is undone too and a resting stack does not creep. The
+/// undoes a contact point's tangential slip since the start of the substep in which it touched
+/// (or last slid), so that what the other contacts' corrections push along over the substeps is
+/// undone too and a resting stack does not creep. The
 /// speculative margin of a pair is the larger of their relative speed and either one's own
 /// speed, times the step (plus their turns).
 ///  - Body vs ground plane: the body's sphere-mesh spheres. The solid is the union of the convex
