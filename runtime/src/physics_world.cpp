@@ -358,6 +358,19 @@ struct PhysicsWorld::RigidContact {
   float lambda = 0.0f, vnBefore = 0.0f;
   bool touched = false;
   bool referenced = false;  // refXA... hold the pose of its present touch (unset while apart)
+
+  // Takes a's (and b's, unless null) pose at the start of the substep (@p substepStart) or now
+  // as static friction's reference, at @p time since the step start.
+  void refer(const RigidBody& a, const RigidBody* b, bool substepStart, float time) {
+    refXA = substepStart ? a.previousPosition : a.position;
+    refQA = substepStart ? a.previousOrientation : a.orientation;
+    if (b) {
+      refXB = substepStart ? b->previousPosition : b->position;
+      refQB = substepStart ? b->previousOrientation : b->orientation;
+    }
+    refTime = time;
+    referenced = true;
+  }
 };
 
 // The contacts [first, end) of one body against one other body, the ground or one deforming
@@ -1385,16 +1398,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       // the start of this substep (from the start of the step, a contact first touching late in
       // it counted the flight before as slip and threw a landing body back: a slab landing at
       // 0.5 m/s ended at -2.5 m/s, found in review).
-      if (!c.referenced) {
-        c.referenced = true;
-        c.refXA = a.previousPosition;
-        c.refQA = a.previousOrientation;
-        if (b) {
-          c.refXB = b->previousPosition;
-          c.refQB = b->previousOrientation;
-        }
-        c.refTime = settings_.timeStep - remaining - h;
-      }
+      if (!c.referenced) c.refer(a, b, true, settings_.timeStep - remaining - h);
       const float lambda = d / c.wN;
       applyPositionImpulse(a, nA, lambda);
       if (b) applyPositionImpulse(*b, nB, -lambda);
@@ -1443,13 +1447,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
         // Sliding: the points that meet now are the reference from here on, so that a contact
         // that sticks later undoes only the slip since (all of it at once, from the first
         // touch, threw a landing slab back at up to half its speed).
-        c.refXA = a.position;
-        c.refQA = a.orientation;
-        if (b) {
-          c.refXB = b->position;
-          c.refQB = b->orientation;
-        }
-        c.refTime = settings_.timeStep - remaining;
+        c.refer(a, b, false, settings_.timeStep - remaining);
       }
     }
     g.xA = a.position;
@@ -1600,12 +1598,8 @@ void PhysicsWorld::solveBodyVelocities(float h) {
       // pile's median speed at 10 s 5.3 -> 3.6 mm/s); the limit takes the push-out of an overlap
       // down to it (without it bodies created overlapping flew apart, energy grew).
       const float target = std::max(-e * c.vnBefore, 0.0f);
-      float dvn = 0.0f;
-      if (vn < target) {
-        dvn = target - vn;
-      } else if (vn > std::max(target, settings_.maxSeparationSpeed)) {
-        dvn = std::max(target, settings_.maxSeparationSpeed) - vn;
-      }
+      const float ceiling = std::max(target, settings_.maxSeparationSpeed);
+      const float dvn = vn < target ? target - vn : vn > ceiling ? ceiling - vn : 0.0f;
       if (c.wN > 0.0f && dvn != 0.0f)
         apply(Lever{n, c.turnA, 0.0f}, Lever{n, c.turnB, 0.0f}, dvn / c.wN);
     }
