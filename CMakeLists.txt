@@ -31,9 +31,17 @@ if(SPHEREMESH_WERROR)
 endif()
 # Clang may compute a guarded float operation ahead of its guard (a division behind its test for
 # zero), an exception the source never raises and that the tests' floating-point traps
-# (tests/fp_traps.h) stop on; "maytrap" keeps it from adding such exceptions. GCC does not.
+# (tests/fp_traps.h) stop on; "maytrap" keeps it from adding such exceptions.
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   add_compile_options(-ffp-exception-behavior=maytrap)
+endif()
+# GCC before 14 computes a vec3's x and y as two lanes of a four-lane register (its V2SF
+# operations, from the basic-block vectoriser) and may fill the other two lanes from stack
+# leftovers; a division there raises FE_INVALID when a leftover is a signalling NaN (GCC bug
+# 110762). That is a spurious trap for a user who runs with FP exceptions enabled, and it failed
+# our CI once (tests/test_fp_traps.cpp now reproduces it every time), so that vectoriser is off.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 14)
+  add_compile_options(-fno-tree-slp-vectorize)
 endif()
 if(SPHEREMESH_FUZZ)
   # Coverage instrumentation for every library the fuzz targets reach, not only the targets'

@@ -45,14 +45,15 @@ if ((sanitizers)); then
     ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" -E install_consumer
 
   # ThreadSanitizer on what runs on several threads: sampling and assessment (parallelFor) and
-  # the editor's live figures (a worker thread, cancelled by newer edits).
+  # the editor's live figures (a worker thread, cancelled by newer edits); and the FP-trap
+  # test, whose compiler-made trap (tests/test_fp_traps.cpp) showed up in this build first.
   echo "== threaded tests under ThreadSanitizer"
   cmake -S "$here" -B "$here/build-tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DSPHEREMESH_SANITIZE=thread -DSPHEREMESH_BUILD_GUI=OFF \
     -DSPHEREMESH_BUILD_BENCHMARKS=OFF >/dev/null
-  quiet_build "$here/build-tsan" --target test_sampling test_assessment test_editor_script
+  quiet_build "$here/build-tsan" --target test_sampling test_assessment test_editor_script test_fp_traps
   TSAN_OPTIONS=halt_on_error=1 ctest --test-dir "$here/build-tsan" --output-on-failure \
-    -j "$jobs" -R '^(Rng|SampleBoundary|SampleTriangleMesh|Assess|EditorFigures)\.'
+    -j "$jobs" -R '^(Rng|SampleBoundary|SampleTriangleMesh|Assess|EditorFigures|FpTraps)\.'
 fi
 
 if ((fuzz)); then

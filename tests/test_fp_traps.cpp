@@ -1,0 +1,98 @@
+// The floating-point traps themselves (tests/fp_traps.h): the library computes no invalid
+// operation even where its registers or stack hold leftovers that are signalling NaNs.
+//
+// Found by a CI failure (EditorFigures under ThreadSanitizer, once in many runs): GCC 12 computes
+// a vec3's x and y as two lanes of a four-lane register (its V2SF operations) and, after a spill,
+// reloaded the value with a 16-byte load whose upper lanes were stack leftovers; the `w / len`
+// of closest(RoundConeData) then divided those lanes too, and a leftover that was a signalling
+// NaN raised FE_INVALID (GCC bug 110762). The build turns that vectorisation off for GCC < 14
+// (CMakeLists.txt); these tests fill the stack with signalling NaNs before each query, so a
+// build that lets the lanes through traps here every time instead of once in many runs.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+
+#include <glm/geometric.hpp>
+
+#include "spheremesh/primitive.h"
+#include "spheremesh/raycast.h"
+#include "spheremesh/sampling.h"
+#include "spheremesh/shape.h"
+
+namespace spheremesh {
+namespace {
+
+// A signalling NaN: exponent all ones, quiet bit clear, payload non-zero.
+constexpr uint32_t kSignallingNaN = 0x7fa00001u;
+
+// Leaves 32 KiB of the stack below the caller full of signalling NaNs, as an earlier call's
+// leftovers might be; the next call's frame lies on them.
+[[gnu::noinline]] void dirtyTheStack() {
+  volatile uint32_t junk[8192];
+  for (volatile uint32_t& x : junk) x = kSignallingNaN;
+}
+
+SphereMesh mixed() {
+  SphereMesh m;
+  m.spheres = {{{0, 0, 0}, 0.3f}, {{1, 0, 0}, 0.2f},       {{0, 1, 0}, 0.25f},   {{0, 2, 0}, 0.1f},
+               {{3, 0, 0}, 0.4f}, {{-2, -1, 0.5f}, 0.15f}, {{-2, 1, 0.5f}, 0.3f}};
+  m.triangles = {{0, 1, 2}};
+  m.segments = {{2, 3}, {5, 6}};
+  return m;
+}
+
+// Points all around the shapes: beyond the cone ends (the `w / len` path of the CI failure),
+// on the lateral surfaces, inside, on the axes.
+std::vector<glm::vec3> queryPoints() {
+  std::vector<glm::vec3> p;
+  Rng rng(11);
+  for (int i = 0; i < 400; ++i)
+    p.push_back({float(rng.uniform() * 8.0 - 4.0), float(rng.uniform() * 6.0 - 3.0),
+                 float(rng.uniform() * 4.0 - 2.0)});
+  p.push_back({0, 3, 0});     // beyond the segment's thin end, on its axis
+  p.push_back({0, -1, 0});    // beyond the thick end of the triangle's edge
+  p.push_back({0, 1.5f, 0});  // on the segment's axis, inside
+  return p;
+}
+
+TEST(FpTraps, SignallingNaNLeftoversOnTheStackNeverTrapPrimitiveQueries) {
+  const SphereMesh m = mixed();
+  const Sphere* s = m.spheres.data();
+  const Primitive prims[] = {makeSphere(s[4]), makeRoundCone(s[2], s[3]), makeRoundCone(s[5], s[6]),
+                             makeWedge(s[0], s[1], s[2])};
+  float sum = 0.0f;
+  for (const glm::vec3& p : queryPoints()) {
+    for (const Primitive& prim : prims) {
+      dirtyTheStack();
+      const ClosestPoint c = closest(prim, p);
+      dirtyTheStack();
+      sum += c.distance + signedDistance(prim, p) + glm::dot(c.normal, c.point);
+    }
+  }
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
+TEST(FpTraps, SignallingNaNLeftoversOnTheStackNeverTrapShapeQueries) {
+  const SphereMesh m = mixed();
+  const Shape shape(m);
+  ShapeSettings gridded;
+  gridded.candidateGrid = true;
+  const Shape grid(m, gridded);
+  float sum = 0.0f;
+  for (const glm::vec3& p : queryPoints()) {
+    dirtyTheStack();
+    const ShapeClosest c = shape.closest(p);
+    dirtyTheStack();
+    sum += c.distance + grid.signedDistance(p);
+    dirtyTheStack();
+    sum += glm::length(shape.projectToBoundary(p));
+    dirtyTheStack();
+    const std::optional<RayHit> hit = raycast(shape, Ray{p, glm::normalize(-p + 0.01f)});
+    if (hit) sum += hit->distance;
+  }
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
+}  // namespace
+}  // namespace spheremesh
