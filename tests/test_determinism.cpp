@@ -44,8 +44,8 @@ TEST(Determinism, RigidSceneHashIsPinned) {
   uint64_t a = run(sm::demo::Scene::Rigid, 120), b = run(sm::demo::Scene::Rigid, 120);
   std::printf("rigid hash %016llx\n", (unsigned long long)a);
   EXPECT_EQ(a, b);
-  // Re-pinned: static friction from the touch or the last slide.
-  EXPECT_EQ(a, 0x8b799eed9e501161ull);
+  // Re-pinned: overlaps found at detection released at maxDepenetrationSpeed.
+  EXPECT_EQ(a, 0x1fa91ebd910096d0ull);
 }
 
 TEST(Determinism, DifferentInputGivesADifferentHash) {

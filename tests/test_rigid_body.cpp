@@ -187,9 +187,12 @@ TEST(RigidBody, FrictionBrakesAStarSpinningOnTheGround) {
 // moves more than 3 mm. A single start is no test of it (the pile is chaotic: a change of
 // rounding alone decides whether the second star lands across the first). With static friction
 // measured per substep and the velocity solve pulling separating contacts back to rest, 37 of the
-// 60 drops moved on (stars crept down and slid off one another at 1-10 mm/s); 9 of 60 now. The
-// count is itself chaotic (any change of rounding moves it: 4-9 in the first 40 over this session's
-// changes, 15-24 in 120), hence the bound well above it.
+// 60 drops moved on (stars crept down and slid off one another at 1-10 mm/s); then 9. Most of
+// those had not crept: the lowest star is made 15 cm up, less than its 26 cm reach, so some
+// starts bury an arm in the ground, and correcting that at once threw the star spinning (see
+// BodiesCreatedOverlappingAreEasedApartNotThrown); with the overlap released at
+// maxDepenetrationSpeed, 1 of 60 moves (8 of 120; moved at most 3.2 mm, 19.7 before). The count
+// is itself chaotic (any change of rounding moves it), hence a bound above it.
 TEST(RigidBody, DroppedStarsComeToRest) {
   int moving = 0;
   for (int k = 0; k < 60; ++k) {
@@ -215,7 +218,72 @@ TEST(RigidBody, DroppedStarsComeToRest) {
       moved = std::max(moved, glm::length(w.body(ids[i]).position - landed[i]));
     if (moved > 0.003f) ++moving;
   }
-  EXPECT_LE(moving, 20);
+  EXPECT_LE(moving, 10);
+}
+
+// Stars created overlapping (degenerate: deep overlap at creation, as a game spawning into the
+// scenery or into another body does; maxDepenetrationSpeed is 1 m/s). Oracle: an overlap is taken
+// out, not turned into motion.
+// - A star tilted with an arm up to 10 cm into the ground, in 9 orientations: it rises at most
+//   15 cm above where it was made, moves at most 1.5 m/s and turns at most 10 rad/s. Corrected at
+//   once, every one turned about its buried corner (56-98 rad/s) and flew 2.4-6 m high at 10-18
+//   m/s; now at most 1.2 m/s, 6.1 rad/s and 12 cm.
+// - Two stars created into each other in the air, their arms crossed, in 8 orientations, for 20
+//   steps (apart before they land): neither rises above where it was made by 5 cm, and their
+//   spin averages under 20 rad/s (before: 64 rad/s and up to 1.1 m; now 12.5 rad/s, 5-30, and
+//   3 cm). Crossed arms are pushed apart sideways, and that still turns them: the pair's bound is
+//   looser than the ground's.
+TEST(RigidBody, BodiesCreatedOverlappingAreEasedApartNotThrown) {
+  struct Motion {
+    float rise = 0.0f, speed = 0.0f, spin = 0.0f;
+  };
+  auto run = [](sm::PhysicsWorld& w, const std::vector<sm::RigidBodyId>& ids, int steps,
+                bool relativeToFreeFall) {
+    std::vector<float> start;
+    for (sm::RigidBodyId id : ids) start.push_back(w.body(id).position.y);
+    Motion m;
+    for (int i = 0; i < steps; ++i) {
+      w.step();
+      const glm::vec3 freeFall =
+          relativeToFreeFall ? w.settings().gravity * (float(i + 1) / 60.0f) : glm::vec3(0.0f);
+      for (size_t j = 0; j < ids.size(); ++j) {
+        const sm::RigidBody& b = w.body(ids[j]);
+        m.rise = std::max(m.rise, b.position.y - start[j]);
+        m.speed = std::max(m.speed, glm::length(b.linearVelocity - freeFall));
+        m.spin = std::max(m.spin, glm::length(b.angularVelocity));
+      }
+    }
+    return m;
+  };
+  sm::RigidBodyDef d;
+  d.shape = star();
+  d.density = 500.0f;
+  d.allowSleep = false;
+  for (int k = 0; k < 9; ++k) {
+    sm::PhysicsWorld w;
+    d.orientation = k == 8 ? glm::angleAxis(1.0f, glm::vec3(1, 0, 0))
+                           : glm::angleAxis(0.6f + 0.1f * float(k),
+                                            glm::normalize(glm::vec3(1.0f, 0.1f * float(k), 0.3f)));
+    d.position = {0, 0.1f, 0};
+    const Motion m = run(w, {w.createBody(d)}, 120, false);
+    EXPECT_LT(m.rise, 0.15f) << "orientation " << k;
+    EXPECT_LT(m.speed, 1.5f) << "orientation " << k;
+    EXPECT_LT(m.spin, 10.0f) << "orientation " << k;
+  }
+  float spins = 0.0f;
+  for (int k = 0; k < 8; ++k) {
+    sm::PhysicsWorld w;
+    d.orientation = glm::angleAxis(0.6f + 0.1f * float(k),
+                                   glm::normalize(glm::vec3(1.0f, 0.1f * float(k), 0.3f)));
+    d.position = {0, 1.0f, 0};
+    const sm::RigidBodyId first = w.createBody(d);
+    d.orientation = glm::angleAxis(0.4f * float(k), glm::vec3(0, 1, 0));
+    d.position = {0.05f, 1.05f, 0.02f * float(k)};
+    const Motion m = run(w, {first, w.createBody(d)}, 20, true);
+    EXPECT_LT(m.rise, 0.05f) << "orientation " << k;
+    spins += m.spin;
+  }
+  EXPECT_LT(spins / 8.0f, 20.0f);
 }
 
 // A slab landing flat while sliding forward at 0.5 m/s, from 20 heights a fraction of a substep's
@@ -541,6 +609,11 @@ TEST(RigidBody, BadTimeStepsAreRejectedOrCapped) {
   for (float bad : {-0.01f, NAN, INFINITY}) {
     s = {};
     s.maxSeparationSpeed = bad;
+    EXPECT_THROW(sm::PhysicsWorld{s}, sm::Error);
+  }
+  for (float bad : {0.0f, -1.0f, NAN, INFINITY}) {
+    s = {};
+    s.maxDepenetrationSpeed = bad;
     EXPECT_THROW(sm::PhysicsWorld{s}, sm::Error);
   }
   sm::PhysicsWorld w;

@@ -356,6 +356,9 @@ struct PhysicsWorld::RigidContact {
   glm::quat refQA{1.0f, 0.0f, 0.0f, 0.0f}, refQB{1.0f, 0.0f, 0.0f, 0.0f};
   float refTime = 0.0f;
   float lambda = 0.0f, vnBefore = 0.0f;
+  // The overlap found at detection (0 against a deforming collider, whose own motion makes it):
+  // the position solve takes it out no faster than maxDepenetrationSpeed.
+  float held = 0.0f;
   bool touched = false;
   bool referenced = false;  // refXA... hold the pose of its present touch (unset while apart)
 
@@ -476,6 +479,8 @@ PhysicsWorld::PhysicsWorld(const PhysicsSettings& settings)
   if (!nonNeg(s.contactMargin)) throw Error("world: contactMargin must be finite and >= 0");
   if (!nonNeg(s.maxSeparationSpeed))
     throw Error("world: maxSeparationSpeed must be finite and >= 0");
+  if (!(std::isfinite(s.maxDepenetrationSpeed) && s.maxDepenetrationSpeed > 0.0f))
+    throw Error("world: maxDepenetrationSpeed must be finite and > 0");
   if (!(s.maxLinearSpeed > 0.0f) || !(s.maxAngularSpeed > 0.0f) ||
       !std::isfinite(s.maxLinearSpeed) || !std::isfinite(s.maxAngularSpeed))
     throw Error("world: speed caps must be finite and > 0");
@@ -1087,6 +1092,8 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       addGroup(i, kGround, first, minGap);
     }
   }
+  for (RigidContact& c : bodyContacts_)
+    c.held = c.collider == kGround ? std::max(0.0f, -c.gap) : 0.0f;
   stats_.rigidContacts = uint32_t(bodyContacts_.size());
 }
 
@@ -1375,6 +1382,20 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
         c.referenced = false;
         continue;
       }
+      // What is left of the overlap found at detection by the end of this substep, released at
+      // maxDepenetrationSpeed, stays: corrected at once, a star created 10 cm into the ground
+      // turned about that corner at 98 rad/s and flew 5 m high (the velocity solve caps the
+      // corner's normal speed, not the turn). Depth that the step's own motion adds is corrected
+      // in full, as before.
+      const float kept = c.held > 0.0f
+                             ? std::max(0.0f, c.held - settings_.maxDepenetrationSpeed *
+                                                           (settings_.timeStep - remaining))
+                             : 0.0f;
+      const float dc = d - kept;
+      if (!(dc > 0.0f)) {
+        c.touched = true;
+        continue;
+      }
       c.n = n;
       c.rA = p1 - a.position;
       c.rB = b ? p2 - b->position : glm::vec3(0.0f);
@@ -1399,7 +1420,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       // it counted the flight before as slip and threw a landing body back: a slab landing at
       // 0.5 m/s ended at -2.5 m/s, found in review).
       if (!c.referenced) c.refer(a, b, true, settings_.timeStep - remaining - h);
-      const float lambda = d / c.wN;
+      const float lambda = dc / c.wN;
       applyPositionImpulse(a, nA, lambda);
       if (b) applyPositionImpulse(*b, nB, -lambda);
       c.lambda = lambda;

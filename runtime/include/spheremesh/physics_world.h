@@ -16,9 +16,11 @@
 /// other, each measured at the pose its predecessors left (Gauss-Seidel), and static friction
 /// undoes a contact point's tangential slip since the start of the substep in which it touched
 /// (or last slid), so that what the other contacts' corrections push along over the substeps is
-/// undone too and a resting stack does not creep. The
-/// speculative margin of a pair is the larger of their relative speed and either one's own
-/// speed, times the step (plus their turns).
+/// undone too and a resting stack does not creep. An overlap that a step starts with (bodies
+/// created into each other or the ground) is taken out at no more than maxDepenetrationSpeed
+/// over the substeps, not at once: corrected at a corner in one substep it turned bodies about
+/// that corner and threw them. The speculative margin of a pair is the larger of their relative
+/// speed and either one's own speed, times the step (plus their turns).
 ///  - Body vs ground plane: the body's sphere-mesh spheres. The solid is the union of the convex
 ///    hulls of its corner spheres, so its support point along -n is at a corner sphere: testing
 ///    every corner sphere is exact and gives the whole manifold of a resting face.
@@ -82,6 +84,10 @@ struct PhysicsSettings {
   /// contact velocity solve only pushes; 0 brings every touching contact to rest (or to its
   /// bounce), which lets resting stacks creep.
   float maxSeparationSpeed = 0.05f;
+  /// How fast, m/s, an overlap that a step starts with (bodies created or teleported into each
+  /// other or the ground, an impact faster than the detection caught) is taken out; > 0. Depth
+  /// that the step's own motion adds is corrected in full whatever this is.
+  float maxDepenetrationSpeed = 1.0f;
   /// Speed caps, m/s and rad/s: no body or particle moves faster, which keeps any input finite
   /// and bounds tunnelling: a body is caught by a surface it approaches at up to maxLinearSpeed
   /// since detection looks |v| dt ahead.
