@@ -181,6 +181,60 @@ TEST(RigidBody, FrictionBrakesAStarSpinningOnTheGround) {
   EXPECT_LT(glm::length(glm::vec2(w.body(b).position.x, w.body(b).position.z)), 0.05f);
 }
 
+// Bodies at rest on an incline below the friction angle stay put (Coulomb: static friction holds
+// while tan(slope) < mu_s; the default 0.6 on both sides holds to 31 degrees). Degenerate for a
+// Gauss-Seidel solver: several contacts share one patch, and the normal correction falls mostly
+// on the first. Oracle: the body does not move.
+// - A slab made resting flat on the ground, gravity tilted by 10, 20 and 25 degrees: it moves
+//   less than 2 mm in 5 s; tilted by 35 degrees (beyond the friction angle) it slides away. With
+//   each contact's own share of the cone it crept 39 mm at 20 degrees and slid away at 25.
+// - A star dropped in 20 orientations on a static slab tilted by 16 degrees: between 2 s and 7 s
+//   it moves less than 3 mm (before: 6 of 20 crept, up to 42 mm).
+TEST(RigidBody, BodiesOnAnInclineBelowTheFrictionAngleStayPut) {
+  const float r = 0.05f;
+  for (float degrees : {10.0f, 20.0f, 25.0f, 35.0f}) {
+    const float th = glm::radians(degrees);
+    sm::PhysicsSettings s;
+    s.gravity = 9.81f * glm::vec3(-std::sin(th), -std::cos(th), 0.0f);
+    sm::PhysicsWorld w(s);
+    sm::RigidBodyDef d;
+    d.shape = slab(0.4f, 0.3f, r);
+    d.position = {0, r, 0};
+    d.density = 500.0f;
+    d.allowSleep = false;
+    const sm::RigidBodyId id = w.createBody(d);
+    for (int i = 0; i < 300; ++i) w.step();
+    const glm::vec3 p = w.body(id).position;
+    const float moved = glm::length(glm::vec2(p.x, p.z));
+    if (degrees < 31.0f)
+      EXPECT_LT(moved, 0.002f) << degrees << " degrees";
+    else
+      EXPECT_GT(moved, 1.0f) << degrees << " degrees";
+  }
+  for (int k = 0; k < 20; ++k) {
+    sm::PhysicsSettings s;
+    s.groundPlane = false;
+    sm::PhysicsWorld w(s);
+    sm::RigidBodyDef g;
+    g.type = sm::RigidBodyType::Static;
+    g.shape = slab(3.0f, 3.0f, r);
+    g.orientation = glm::angleAxis(glm::radians(16.0f), glm::vec3(0, 0, 1));
+    w.createBody(g);
+    sm::RigidBodyDef d;
+    d.shape = star();
+    d.density = 500.0f;
+    d.allowSleep = false;
+    d.position = {0, 0.4f, 0};
+    d.orientation =
+        glm::angleAxis(0.3f * float(k), glm::normalize(glm::vec3(0.1f * float(k % 5), 1.0f, 0.2f)));
+    const sm::RigidBodyId id = w.createBody(d);
+    for (int i = 0; i < 120; ++i) w.step();
+    const glm::vec3 landed = w.body(id).position;
+    for (int i = 0; i < 300; ++i) w.step();
+    EXPECT_LT(glm::length(w.body(id).position - landed), 0.003f) << "orientation " << k;
+  }
+}
+
 // Three stars dropped on one another, in 60 starts that differ by a few millimetres and
 // hundredths of a radian (where the stars land differs: on the ground, across one another):
 // once landed they stay put. Oracle: a resting stack does not move; between 5 s and 10 s no body
@@ -191,8 +245,10 @@ TEST(RigidBody, FrictionBrakesAStarSpinningOnTheGround) {
 // those had not crept: the lowest star is made 15 cm up, less than its 26 cm reach, so some
 // starts bury an arm in the ground, and correcting that at once threw the star spinning (see
 // BodiesCreatedOverlappingAreEasedApartNotThrown); with the overlap released at
-// maxDepenetrationSpeed, 1 of 60 moves (8 of 120; moved at most 3.2 mm, 19.7 before). The count
-// is itself chaotic (any change of rounding moves it), hence a bound above it.
+// maxDepenetrationSpeed, 1 of 60 moved (8 of 120; at most 3.2 mm, 19.7 before); with the
+// friction cone shared over each contact group (BodiesOnAnInclineBelowTheFrictionAngleStayPut),
+// 4 of 60 (14 of 120; 29 against 27 in the next 120 starts). The count is itself chaotic (any
+// change of rounding moves it), hence a bound above it.
 TEST(RigidBody, DroppedStarsComeToRest) {
   int moving = 0;
   for (int k = 0; k < 60; ++k) {

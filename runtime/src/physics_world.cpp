@@ -1325,7 +1325,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
     if (!g.deforming && g.minGap > 0.0f && m + (g.reachMax + m) * tB + 1e-4f < g.minGap) continue;
     const float sweptA0 = a.sweptDistance, sweptB0 = b ? b->sweptDistance : 0.0f;
     const float turnB0 = b ? b->sweptAngle : 0.0f;
-    float lowest = INFINITY, reachMax = 0.0f;
+    float lowest = INFINITY, reachMax = 0.0f, staticBudget = 0.0f;
     // Each contact measured at the bodies' pose now and corrected at once, one after the other
     // (Gauss-Seidel, Müller et al. 2020, Algorithm 2). Mass splitting within the group (Tonge et
     // al. 2012: each of k contacts 1/k of its correction at the group's starting pose, then the
@@ -1424,6 +1424,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       applyPositionImpulse(a, nA, lambda);
       if (b) applyPositionImpulse(*b, nB, -lambda);
       c.lambda = lambda;
+      staticBudget += c.staticFriction * lambda;
       c.touched = true;
       g.solved = true;
     }
@@ -1461,9 +1462,17 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       const glm::vec3 t = dpt / len;
       const Lever tA = lever(a, iA, rA, t), tB = b ? lever(*b, iB, rB, t) : Lever{};
       const float lambdaT = len / (tA.w + tB.w);
-      if (lambdaT < c.staticFriction * c.lambda) {
+      // The friction cone is the group's (Coulomb over the contact patch): the contacts stick
+      // while the multipliers they need add up to no more than mu_s times the group's normal
+      // multipliers in this substep. Contact by contact (mu_s times its own), a resting body
+      // slid: Gauss-Seidel leaves most of the normal correction to the first contacts, while
+      // the first one to stick has to stop the whole body, so each one's share fell short; a
+      // slab made at rest on a 20-degree incline crept 39 mm in 5 s and at 25 degrees slid away
+      // (mu_s 0.6 holds to 31), and a star on a 16-degree static slab crept in 6 of 20 drops.
+      if (lambdaT < staticBudget) {
         applyPositionImpulse(a, tA, -lambdaT);
         if (b) applyPositionImpulse(*b, tB, lambdaT);
+        staticBudget -= lambdaT;
       } else {
         // Sliding: the points that meet now are the reference from here on, so that a contact
         // that sticks later undoes only the slip since (all of it at once, from the first
