@@ -6,12 +6,20 @@
 // reloaded the value with a 16-byte load whose upper lanes were stack leftovers; the `w / len`
 // of closest(RoundConeData) then divided those lanes too, and a leftover that was a signalling
 // NaN raised FE_INVALID (GCC bug 110762). The build turns that vectorisation off for GCC < 14
-// (CMakeLists.txt); these tests fill the stack with signalling NaNs before each query, so a
-// build that lets the lanes through traps here every time instead of once in many runs.
+// (CMakeLists.txt). The tests put signalling NaNs where such lanes come from: the stack before
+// each query (without the flag the ThreadSanitizer build traps there every time, instead of once
+// in many runs), and the undefined upper half of a vec3 argument's register (the Release build
+// traps there).
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(_WIN32)
+#include <immintrin.h>
+#endif
 
 #include <glm/geometric.hpp>
 
@@ -93,6 +101,50 @@ TEST(FpTraps, SignallingNaNLeftoversOnTheStackNeverTrapShapeQueries) {
   }
   EXPECT_TRUE(std::isfinite(sum));
 }
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(_WIN32)
+// The x86-64 System V convention passes a glm::vec3 by value as x and y in the low half of xmm0
+// and z in xmm1, and leaves xmm0's upper half undefined: a caller may leave anything there, and
+// GCC 12's two-lane code computes on it (in the Release build this, not the stack, is where the
+// lanes came from; found in review: the stack test above passes there without the fix). Each
+// function is called through a pointer whose first vector parameter is a whole __m128, with
+// signalling NaNs in its upper half: the same registers as a vec3 argument, filled on purpose.
+// (The pointer cast is formally undefined; it matches the calling convention exactly.)
+template <class Fn, class F>
+Fn asLanes(F* f) {
+  return reinterpret_cast<Fn>(reinterpret_cast<void (*)()>(f));
+}
+
+TEST(FpTraps, SignallingNaNsInTheUpperLanesOfAVec3ArgumentNeverTrap) {
+  const float nan = std::bit_cast<float>(kSignallingNaN);
+  const SphereMesh m = mixed();
+  const Sphere* s = m.spheres.data();
+  const Primitive prims[] = {makeSphere(s[4]), makeRoundCone(s[2], s[3]), makeRoundCone(s[5], s[6]),
+                             makeWedge(s[0], s[1], s[2])};
+  using ConeClosest = ClosestPoint (*)(const RoundConeData&, __m128, float);
+  using PrimClosest = ClosestPoint (*)(const Primitive&, __m128, float);
+  using PrimDistance = float (*)(const Primitive&, __m128, float);
+  using PrimSupport = glm::vec3 (*)(const Primitive&, __m128, float);
+  const auto coneClosest = asLanes<ConeClosest>(
+      static_cast<ClosestPoint (*)(const RoundConeData&, glm::vec3)>(&closest));
+  const auto primClosest =
+      asLanes<PrimClosest>(static_cast<ClosestPoint (*)(const Primitive&, glm::vec3)>(&closest));
+  const auto primDistance =
+      asLanes<PrimDistance>(static_cast<float (*)(const Primitive&, glm::vec3)>(&signedDistance));
+  const auto primSupport = asLanes<PrimSupport>(&support);
+  float sum = 0.0f;
+  for (const glm::vec3& p : queryPoints()) {
+    const __m128 xy = _mm_setr_ps(p.x, p.y, nan, nan);
+    for (const Primitive& prim : prims) {
+      const ClosestPoint c = primClosest(prim, xy, p.z);
+      sum += c.distance + primDistance(prim, xy, p.z) + primSupport(prim, xy, p.z).x;
+      if (prim.kind == PrimitiveKind::RoundCone)
+        sum += coneClosest(prim.cones[0], xy, p.z).distance;
+    }
+  }
+  EXPECT_TRUE(std::isfinite(sum));
+}
+#endif
 
 }  // namespace
 }  // namespace spheremesh

@@ -340,6 +340,24 @@ TEST(RigidBody, BodiesCreatedOverlappingAreEasedApartNotThrown) {
     spins += m.spin;
   }
   EXPECT_LT(spins / 8.0f, 20.0f);
+  // A ball made 0.8 m into the ground, with sleeping on and a separation speed limit under the
+  // sleep threshold: the velocity solve holds its speed at 0.02 m/s while the overlap is eased
+  // out at 1 m/s, so by its velocity it is asleep; it is kept awake until it is out and rests on
+  // the ground (it fell asleep buried at 0.2 m, found in review), at the default separation
+  // limit and with a higher sleep threshold too.
+  for (int k = 0; k < 2; ++k) {
+    sm::PhysicsSettings s;
+    if (k == 0) s.maxSeparationSpeed = 0.02f;
+    if (k == 1) s.sleepLinearSpeed = 0.1f;
+    sm::PhysicsWorld w(s);
+    sm::RigidBodyDef b;
+    b.shape = sphere(0.5f);
+    b.position = {0, -0.3f, 0};
+    const sm::RigidBodyId id = w.createBody(b);
+    for (int i = 0; i < 300; ++i) w.step();
+    EXPECT_NEAR(w.body(id).position.y, 0.5f, 0.005f) << "case " << k;
+    EXPECT_FALSE(w.body(id).awake) << "case " << k;  // and then it sleeps
+  }
 }
 
 // A slab landing flat while sliding forward at 0.5 m/s, from 20 heights a fraction of a substep's
@@ -667,11 +685,14 @@ TEST(RigidBody, BadTimeStepsAreRejectedOrCapped) {
     s.maxSeparationSpeed = bad;
     EXPECT_THROW(sm::PhysicsWorld{s}, sm::Error);
   }
-  for (float bad : {0.0f, -1.0f, NAN, INFINITY}) {
+  for (float bad : {0.0f, -1.0f, NAN, -INFINITY}) {
     s = {};
     s.maxDepenetrationSpeed = bad;
     EXPECT_THROW(sm::PhysicsWorld{s}, sm::Error);
   }
+  s = {};
+  s.maxDepenetrationSpeed = INFINITY;  // overlaps corrected at once
+  EXPECT_NO_THROW(sm::PhysicsWorld{s});
   sm::PhysicsWorld w;
   sm::RigidBodyId b = drop(w, sphere(0.2f), {0, 1, 0});
   EXPECT_THROW(w.update(NAN), sm::Error);

@@ -479,8 +479,9 @@ PhysicsWorld::PhysicsWorld(const PhysicsSettings& settings)
   if (!nonNeg(s.contactMargin)) throw Error("world: contactMargin must be finite and >= 0");
   if (!nonNeg(s.maxSeparationSpeed))
     throw Error("world: maxSeparationSpeed must be finite and >= 0");
-  if (!(std::isfinite(s.maxDepenetrationSpeed) && s.maxDepenetrationSpeed > 0.0f))
-    throw Error("world: maxDepenetrationSpeed must be finite and > 0");
+  // +inf: every overlap corrected at once. NaN tested first: comparing it would raise FE_INVALID.
+  if (std::isnan(s.maxDepenetrationSpeed) || !(s.maxDepenetrationSpeed > 0.0f))
+    throw Error("world: maxDepenetrationSpeed must be > 0 (or +inf)");
   if (!(s.maxLinearSpeed > 0.0f) || !(s.maxAngularSpeed > 0.0f) ||
       !std::isfinite(s.maxLinearSpeed) || !std::isfinite(s.maxAngularSpeed))
     throw Error("world: speed caps must be finite and > 0");
@@ -1092,8 +1093,17 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       addGroup(i, kGround, first, minGap);
     }
   }
-  for (RigidContact& c : bodyContacts_)
+  for (RigidContact& c : bodyContacts_) {
     c.held = c.collider == kGround ? std::max(0.0f, -c.gap) : 0.0f;
+    // Overlap left after this step's release: the body is still being eased out, whatever its
+    // velocity says (the velocity solve caps the separation at maxSeparationSpeed, which can be
+    // under the sleep threshold: a ball made 0.8 m into the ground fell asleep there, found in
+    // review), so it may not fall asleep.
+    if (c.held > settings_.maxDepenetrationSpeed * dt) {
+      bodies_[c.a].sleepTime = 0.0f;
+      if (c.b != kGround) bodies_[c.b].sleepTime = 0.0f;
+    }
+  }
   stats_.rigidContacts = uint32_t(bodyContacts_.size());
 }
 

@@ -85,8 +85,10 @@ struct PhysicsSettings {
   /// bounce), which lets resting stacks creep.
   float maxSeparationSpeed = 0.05f;
   /// How fast, m/s, an overlap that a step starts with (bodies created or teleported into each
-  /// other or the ground, an impact faster than the detection caught) is taken out; > 0. Depth
-  /// that the step's own motion adds is corrected in full whatever this is.
+  /// other or the ground, an impact faster than the detection caught) is taken out; > 0, +inf
+  /// for at once. Depth that the step's own motion adds is corrected in full whatever this is,
+  /// and so is all overlap with a deforming collider (its motion makes it). A body with overlap
+  /// left after the step does not fall asleep.
   float maxDepenetrationSpeed = 1.0f;
   /// Speed caps, m/s and rad/s: no body or particle moves faster, which keeps any input finite
   /// and bounds tunnelling: a body is caught by a surface it approaches at up to maxLinearSpeed

@@ -120,10 +120,16 @@ ClosestPoint closest(const RoundConeData& cone, glm::vec3 p);
 // Forced inline: left to itself GCC calls them, and a glm::vec3 passed by value travels as x and y
 // packed in one register; with the basic-block vectoriser off (CMakeLists.txt) each call packed
 // them through the stack and stalled on the store, and the 64x64 cloth took 20% longer.
+/// Forces a function inline (GCC, Clang and MSVC spellings).
+#if defined(_MSC_VER)
+#define SPHEREMESH_FORCE_INLINE __forceinline
+#else
+#define SPHEREMESH_FORCE_INLINE [[gnu::always_inline]] inline
+#endif
 
 namespace detail {
 
-[[gnu::always_inline]] inline float coneDistance(const RoundConeData& k, glm::vec3 p) {
+SPHEREMESH_FORCE_INLINE float coneDistance(const RoundConeData& k, glm::vec3 p) {
   glm::vec3 q = p - k.c0;
   float x = glm::dot(q, k.axis);
   glm::vec3 v = q - x * k.axis;  // radial part, computed directly to avoid |q|^2 - x^2 loss
@@ -143,7 +149,7 @@ struct Projection {
   bool inside() const { return w0 >= 0.0f && w1 >= 0.0f && w2 >= 0.0f; }
 };
 
-[[gnu::always_inline]] inline Projection project(const Primitive& w, glm::vec3 p) {
+SPHEREMESH_FORCE_INLINE Projection project(const Primitive& w, glm::vec3 p) {
   glm::vec3 q = p - w.corners[0].center;
   float h = glm::dot(w.planeNormal, q);
   const glm::vec3& n = h >= 0.0f ? w.nPlus : w.nMinus;
@@ -178,7 +184,7 @@ inline float signedDistance(const RoundConeData& cone, glm::vec3 p) {
   return detail::coneDistance(cone, p);
 }
 
-[[gnu::always_inline]] inline float signedDistance(const Primitive& prim, glm::vec3 p) {
+SPHEREMESH_FORCE_INLINE float signedDistance(const Primitive& prim, glm::vec3 p) {
   using namespace detail;
   switch (prim.kind) {
     case PrimitiveKind::Sphere:
