@@ -15,7 +15,6 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(_WIN32)
 #include <immintrin.h>
@@ -50,6 +49,14 @@ SphereMesh mixed() {
   return m;
 }
 
+// A sphere, two round cones and a wedge of mixed(): every kind of primitive.
+std::vector<Primitive> mixedPrimitives() {
+  const SphereMesh m = mixed();
+  const Sphere* s = m.spheres.data();
+  return {makeSphere(s[4]), makeRoundCone(s[2], s[3]), makeRoundCone(s[5], s[6]),
+          makeWedge(s[0], s[1], s[2])};
+}
+
 // Points all around the shapes: beyond the cone ends (the `w / len` path of the CI failure),
 // on the lateral surfaces, inside, on the axes.
 std::vector<glm::vec3> queryPoints() {
@@ -65,10 +72,7 @@ std::vector<glm::vec3> queryPoints() {
 }
 
 TEST(FpTraps, SignallingNaNLeftoversOnTheStackNeverTrapPrimitiveQueries) {
-  const SphereMesh m = mixed();
-  const Sphere* s = m.spheres.data();
-  const Primitive prims[] = {makeSphere(s[4]), makeRoundCone(s[2], s[3]), makeRoundCone(s[5], s[6]),
-                             makeWedge(s[0], s[1], s[2])};
+  const std::vector<Primitive> prims = mixedPrimitives();
   float sum = 0.0f;
   for (const glm::vec3& p : queryPoints()) {
     for (const Primitive& prim : prims) {
@@ -117,10 +121,7 @@ Fn asLanes(F* f) {
 
 TEST(FpTraps, SignallingNaNsInTheUpperLanesOfAVec3ArgumentNeverTrap) {
   const float nan = std::bit_cast<float>(kSignallingNaN);
-  const SphereMesh m = mixed();
-  const Sphere* s = m.spheres.data();
-  const Primitive prims[] = {makeSphere(s[4]), makeRoundCone(s[2], s[3]), makeRoundCone(s[5], s[6]),
-                             makeWedge(s[0], s[1], s[2])};
+  const std::vector<Primitive> prims = mixedPrimitives();
   using ConeClosest = ClosestPoint (*)(const RoundConeData&, __m128, float);
   using PrimClosest = ClosestPoint (*)(const Primitive&, __m128, float);
   using PrimDistance = float (*)(const Primitive&, __m128, float);

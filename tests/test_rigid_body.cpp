@@ -311,15 +311,17 @@ TEST(RigidBody, BodiesCreatedOverlappingAreEasedApartNotThrown) {
     }
     return m;
   };
+  auto tilted = [](int k) {
+    return glm::angleAxis(0.6f + 0.1f * float(k),
+                          glm::normalize(glm::vec3(1.0f, 0.1f * float(k), 0.3f)));
+  };
   sm::RigidBodyDef d;
   d.shape = star();
   d.density = 500.0f;
   d.allowSleep = false;
   for (int k = 0; k < 9; ++k) {
     sm::PhysicsWorld w;
-    d.orientation = k == 8 ? glm::angleAxis(1.0f, glm::vec3(1, 0, 0))
-                           : glm::angleAxis(0.6f + 0.1f * float(k),
-                                            glm::normalize(glm::vec3(1.0f, 0.1f * float(k), 0.3f)));
+    d.orientation = k == 8 ? glm::angleAxis(1.0f, glm::vec3(1, 0, 0)) : tilted(k);
     d.position = {0, 0.1f, 0};
     const Motion m = run(w, {w.createBody(d)}, 120, false);
     EXPECT_LT(m.rise, 0.15f) << "orientation " << k;
@@ -329,8 +331,7 @@ TEST(RigidBody, BodiesCreatedOverlappingAreEasedApartNotThrown) {
   float spins = 0.0f;
   for (int k = 0; k < 8; ++k) {
     sm::PhysicsWorld w;
-    d.orientation = glm::angleAxis(0.6f + 0.1f * float(k),
-                                   glm::normalize(glm::vec3(1.0f, 0.1f * float(k), 0.3f)));
+    d.orientation = tilted(k);
     d.position = {0, 1.0f, 0};
     const sm::RigidBodyId first = w.createBody(d);
     d.orientation = glm::angleAxis(0.4f * float(k), glm::vec3(0, 1, 0));
@@ -350,10 +351,7 @@ TEST(RigidBody, BodiesCreatedOverlappingAreEasedApartNotThrown) {
     if (k == 0) s.maxSeparationSpeed = 0.02f;
     if (k == 1) s.sleepLinearSpeed = 0.1f;
     sm::PhysicsWorld w(s);
-    sm::RigidBodyDef b;
-    b.shape = sphere(0.5f);
-    b.position = {0, -0.3f, 0};
-    const sm::RigidBodyId id = w.createBody(b);
+    const sm::RigidBodyId id = drop(w, sphere(0.5f), {0, -0.3f, 0});
     for (int i = 0; i < 300; ++i) w.step();
     EXPECT_NEAR(w.body(id).position.y, 0.5f, 0.005f) << "case " << k;
     EXPECT_FALSE(w.body(id).awake) << "case " << k;  // and then it sleeps

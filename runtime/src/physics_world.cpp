@@ -1318,6 +1318,10 @@ void PhysicsWorld::refreshInverseInertia() {
 void PhysicsWorld::solveBodyContacts(float h, float remaining) {
   const glm::mat3 zeroInertia(0.0f);
   const glm::vec3 gn = settings_.groundNormal;
+  // The end of this substep since the step start, and how much of an overlap found at detection
+  // may be taken out by then.
+  const float end = settings_.timeStep - remaining;
+  const float released = settings_.maxDepenetrationSpeed * end;
   for (ContactGroup& g : contactGroups_) {
     g.solved = false;
     RigidBody& a = bodies_[g.a];
@@ -1397,11 +1401,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       // turned about that corner at 98 rad/s and flew 5 m high (the velocity solve caps the
       // corner's normal speed, not the turn). Depth that the step's own motion adds is corrected
       // in full, as before.
-      const float kept = c.held > 0.0f
-                             ? std::max(0.0f, c.held - settings_.maxDepenetrationSpeed *
-                                                           (settings_.timeStep - remaining))
-                             : 0.0f;
-      const float dc = d - kept;
+      const float dc = d - std::max(0.0f, c.held - released);
       if (!(dc > 0.0f)) {
         c.touched = true;
         continue;
@@ -1429,7 +1429,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       // the start of this substep (from the start of the step, a contact first touching late in
       // it counted the flight before as slip and threw a landing body back: a slab landing at
       // 0.5 m/s ended at -2.5 m/s, found in review).
-      if (!c.referenced) c.refer(a, b, true, settings_.timeStep - remaining - h);
+      if (!c.referenced) c.refer(a, b, true, end - h);
       const float lambda = dc / c.wN;
       applyPositionImpulse(a, nA, lambda);
       if (b) applyPositionImpulse(*b, nB, -lambda);
@@ -1463,7 +1463,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
         const glm::vec3 localB = glm::conjugate(b->orientation) * rB;
         movedB = (b->position + rB) - (c.refXB + c.refQB * localB);
       } else if (deforming) {
-        movedB = (settings_.timeStep - remaining - c.refTime) * c.surfaceVelocity;
+        movedB = (end - c.refTime) * c.surfaceVelocity;
       }
       const glm::vec3 dp = movedA - movedB;
       const glm::vec3 dpt = dp - glm::dot(dp, n) * n;
@@ -1487,7 +1487,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
         // Sliding: the points that meet now are the reference from here on, so that a contact
         // that sticks later undoes only the slip since (all of it at once, from the first
         // touch, threw a landing slab back at up to half its speed).
-        c.refer(a, b, false, settings_.timeStep - remaining);
+        c.refer(a, b, false, end);
       }
     }
     g.xA = a.position;

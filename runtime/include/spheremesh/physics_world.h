@@ -16,11 +16,12 @@
 /// other, each measured at the pose its predecessors left (Gauss-Seidel), and static friction
 /// undoes a contact point's tangential slip since the start of the substep in which it touched
 /// (or last slid), so that what the other contacts' corrections push along over the substeps is
-/// undone too and a resting stack does not creep. An overlap that a step starts with (bodies
-/// created into each other or the ground) is taken out at no more than maxDepenetrationSpeed
-/// over the substeps, not at once: corrected at a corner in one substep it turned bodies about
-/// that corner and threw them. The speculative margin of a pair is the larger of their relative
-/// speed and either one's own speed, times the step (plus their turns).
+/// undone too and a resting stack does not creep; its cone is the group's (the contacts stick
+/// while what they need adds up to mu_s times the group's normal correction). An overlap that a
+/// step starts with (bodies created into each other or the ground) is taken out at no more than
+/// maxDepenetrationSpeed over the substeps, not at once: corrected at a corner in one substep it
+/// turned bodies about that corner and threw them. The speculative margin of a pair is the larger
+/// of their relative speed and either one's own speed, times the step (plus their turns).
 ///  - Body vs ground plane: the body's sphere-mesh spheres. The solid is the union of the convex
 ///    hulls of its corner spheres, so its support point along -n is at a corner sphere: testing
 ///    every corner sphere is exact and gives the whole manifold of a resting face.
