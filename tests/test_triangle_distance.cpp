@@ -216,6 +216,35 @@ TEST(TriangleMeshDistance, MatchesBruteForceOverAllTriangles) {
   }
 }
 
+// A hint (the optimiser passes each moving sample's last answer) bounds the search from the
+// start; the answer must be the unhinted one exactly (triangle, distance and point), whatever the
+// hint. Oracle: the unhinted query. Hints: the answer for a point 1e-3 away (the intended use),
+// a random triangle, a degenerate one (collinear: index 3), the answer itself, and none
+// (UINT32_MAX, and an index past the end).
+TEST(TriangleMeshDistance, HintedQueryGivesTheUnhintedAnswer) {
+  const TriangleMesh mesh = randomSoup(25, 300);
+  const TriangleMeshDistance tmd(mesh);
+  const uint32_t count = uint32_t(tmd.triangleCount());
+  Rng rng(26);
+  for (int k = 0; k < 2000; ++k) {
+    const glm::vec3 p = randomPoint(rng, 4.5f);
+    const TriangleHit plain = tmd.nearest(p);
+    const uint32_t random = uint32_t(rng.uniform() * double(count)) % count;
+    for (uint32_t hint : {tmd.nearest(p + randomPoint(rng, 1e-3f)).triangle, random, 3u,
+                          plain.triangle, UINT32_MAX, count + 5}) {
+      const TriangleHit hinted = tmd.nearest(p, hint);
+      ASSERT_EQ(hinted.triangle, plain.triangle) << k << " hint " << hint;
+      ASSERT_EQ(hinted.distance, plain.distance) << k;
+      ASSERT_EQ(hinted.point, plain.point) << k;
+    }
+  }
+  // Degenerate: no faces, and a non-finite point, with a hint in range of nothing.
+  EXPECT_EQ(TriangleMeshDistance{}.nearest({0, 0, 0}, 0).triangle, UINT32_MAX);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  test_support::FpTrapsOff nanOnPurpose;  // a NaN query raises FE_INVALID by definition
+  EXPECT_EQ(tmd.nearest({nan, 0, 0}, 0).triangle, UINT32_MAX);
+}
+
 TEST(TriangleMeshDistance, PointsOnTheMeshAreAtZero) {
   const TriangleMesh mesh = randomSoup(23, 50);
   const TriangleMeshDistance tmd(mesh);

@@ -140,22 +140,36 @@ TriangleMeshDistance::TriangleMeshDistance(const TriangleMesh& mesh) {
 }
 
 TriangleHit TriangleMeshDistance::nearest(const glm::vec3& p) const {
+  return nearest(p, UINT32_MAX);
+}
+
+TriangleHit TriangleMeshDistance::nearest(const glm::vec3& p, uint32_t hint) const {
   TriangleHit hit;
   uint32_t best = UINT32_MAX;
+  auto triangleDistance = [&](uint32_t t) {
+    const size_t s = 3 * size_t(t);
+    const float d2 =
+        thin_[t] ? pointTriangleDistanceSquared(p, corners_[s], corners_[s + 1], corners_[s + 2])
+                 : fastDistanceSquared(p, corners_[s], corners_[s + 1], corners_[s + 2]);
+    return std::sqrt(d2);
+  };
+  // A hint's distance, a little above it (1e-5 relative: far more than the rounding of the
+  // squared bounds compared below), as the search's starting bound: every triangle that the
+  // unbounded search could return lies below it, and the traversal order does not depend on the
+  // bound, so the first triangle met at the minimum (the answer without a hint) still wins; the
+  // bound only prunes boxes that could not hold it. Nothing found (rounding): the hint.
+  float limit = std::numeric_limits<float>::infinity();
+  const bool hinted = hint < triangleCount() && std::isfinite(p.x + p.y + p.z);
+  if (hinted) limit = triangleDistance(hint) * (1.0f + 1e-5f) + 1e-30f;
   // The box's signed distance never exceeds the distance to a triangle inside it, which is the
   // pruning bound Bvh::nearest() requires (it also skips items by their own boxes).
-  const float d = bvh_.nearest(
-      p,
-      [&](uint32_t t, float) {
-        const size_t s = 3 * size_t(t);
-        const float d2 =
-            thin_[t]
-                ? pointTriangleDistanceSquared(p, corners_[s], corners_[s + 1], corners_[s + 2])
-                : fastDistanceSquared(p, corners_[s], corners_[s + 1], corners_[s + 2]);
-        return std::sqrt(d2);
-      },
-      std::numeric_limits<float>::infinity(), &best);
-  if (best == UINT32_MAX) return hit;  // No faces, or a non-finite query point.
+  float d = bvh_.nearest(
+      p, [&](uint32_t t, float) { return triangleDistance(t); }, limit, &best);
+  if (best == UINT32_MAX) {
+    if (!hinted) return hit;  // No faces, or a non-finite query point.
+    best = hint;
+    d = triangleDistance(hint);
+  }
   const size_t s = 3 * size_t(best);
   hit.point = closestPointOnTriangle(p, corners_[s], corners_[s + 1], corners_[s + 2]);
   hit.distance = d;

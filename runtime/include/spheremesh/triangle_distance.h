@@ -55,6 +55,11 @@ class TriangleMeshDistance {
   /// (deterministic) traversal.
   TriangleHit nearest(const glm::vec3& p) const;
 
+  /// The same answer as nearest(p), sooner when @p hint (a triangle index, such as
+  /// the previous answer for a point that has moved a little) is near: its distance bounds the
+  /// search from the start. An out-of-range hint (UINT32_MAX) is no hint.
+  TriangleHit nearest(const glm::vec3& p, uint32_t hint) const;
+
   /// Unsigned distance from @p p to the mesh (infinity when the mesh has no faces).
   float distance(const glm::vec3& p) const { return nearest(p).distance; }
 
