@@ -503,6 +503,42 @@ TEST(RigidBody, BodyRidesARisingDeformingCollider) {
   EXPECT_NEAR(w.body(b).position.x, 0.1f, 0.01f);  // carried straight up, not slid
 }
 
+// A 4 m platform (top at y = 0.6) holds still for 1 s, then slides along +x at 0.4 m/s for
+// 3 s (a step change of speed: the slab on it must slip first). The friction reference of a
+// contact with a deforming surface moves with the surface velocity (static friction undoes the
+// slip relative to it). Oracle: Coulomb. Slipping at mu_d = 0.4 the slab gains the platform's
+// speed in v / (mu_d g) = 0.10 s, after v^2 / (2 mu_d g) = 20 mm of slip; then static friction
+// (mu_s 0.6, no force needed at constant speed) carries it: its speed is the platform's and its
+// place on the platform does not change. Checked: the slip within 15-30 mm (22 mm: sliding
+// friction is a little weak, benchmarks/README.md); the speed within 0.01 m/s of 0.4 and the
+// place within 1 mm from 0.5 s after the start on (with the surface's motion left out of the
+// reference, static friction holds the slab back and both fail).
+TEST(RigidBody, BodyIsCarriedByASlidingDeformingColliderAfterSlippingAsCoulombSays) {
+  sm::PhysicsWorld w;
+  sm::SphereMesh platform = slabMesh(4.0f, 2.0f, 0.1f, {0, 0.5f, 0});
+  sm::ColliderId cid =
+      deformingCollider(w, platform, {{0.0f, {0, 0, 0}}, {1.0f, {0, 0, 0}}, {4.0f, {1.2f, 0, 0}}});
+  sm::RigidBodyId b = drop(w, slab(0.3f, 0.3f, 0.05f), {-1.0f, 0.66f, 0.1f});
+  auto platformX = [&] { return w.collider(cid).spheres[0].center.x + 2.0f; };
+  for (int i = 0; i < 60; ++i) w.step();  // t = 1 s: at rest on it, the platform starts
+  const float start = w.body(b).position.x - platformX();
+  float carried = 0.0f;
+  for (int i = 60; i < 220; ++i) {  // to t = 3.67 s, before the platform stops
+    w.step();
+    const sm::RigidBody& body = w.body(b);
+    const float place = body.position.x - platformX();
+    if (i == 90) carried = place;  // t = 1.5 s
+    if (i > 90) {
+      EXPECT_NEAR(body.linearVelocity.x, 0.4f, 0.01f) << "step " << i;
+      EXPECT_NEAR(place, carried, 0.001f) << "step " << i;
+    }
+  }
+  const float slip = start - carried;
+  EXPECT_GT(slip, 0.015f);
+  EXPECT_LT(slip, 0.030f);
+  EXPECT_LT(std::abs(w.body(b).position.z - 0.1f), 0.002f);  // carried straight, not turned
+}
+
 // A 0.3 m ball collider sweeps along +x at 2 m/s, 0.3 m above the ground, into a 0.2 m ball
 // at rest on the ground. The oracle: the ball is pushed along +x (the surface velocity's
 // direction), at least as fast as the collider while it is pushed, and never overlaps it by
