@@ -5,6 +5,11 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__) || defined(_M_X64)
+#include <emmintrin.h>
+#define SPHEREMESH_WIDE_SSE 1
+#endif
+
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
@@ -137,6 +142,57 @@ TriangleMeshDistance::TriangleMeshDistance(const TriangleMesh& mesh) {
   BvhSettings settings;
   settings.maxLeafSize = 4;
   bvh_ = Bvh::build(boxes, settings);
+  if (!bvh_.nodes().empty()) collapse(0);
+}
+
+// Makes the wide node for binary node @p node (its two children, then repeatedly the inner child
+// of largest surface area replaced by its two, up to four; a leaf root is the one child of a
+// single wide node) and those below it; returns its index in wide_.
+uint32_t TriangleMeshDistance::collapse(uint32_t node) {
+  const std::vector<Bvh::Node>& nodes = bvh_.nodes();
+  std::vector<uint32_t> kids;
+  if (nodes[node].leaf()) {
+    kids.push_back(node);
+  } else {
+    kids = {node + 1, nodes[node].offset};
+    while (kids.size() < 4) {
+      int pick = -1;
+      float largest = -1.0f;
+      for (size_t k = 0; k < kids.size(); ++k) {
+        const Bvh::Node& c = nodes[kids[k]];
+        if (c.leaf()) continue;
+        const glm::vec3 e = c.box.max - c.box.min;
+        const float area = e.x * e.y + e.y * e.z + e.z * e.x;
+        if (area > largest) largest = area, pick = int(k);
+      }
+      if (pick < 0) break;
+      const uint32_t split = kids[size_t(pick)];
+      kids[size_t(pick)] = nodes[split].offset;
+      kids.insert(kids.begin() + pick, split + 1);
+    }
+  }
+  const uint32_t index = uint32_t(wide_.size());
+  wide_.emplace_back();
+  for (int k = 0; k < 4; ++k) {
+    // Empty slots get an empty box (min +inf, max -inf): its signed distance is +inf, never
+    // below a bound.
+    const Aabb box = k < int(kids.size()) ? nodes[kids[size_t(k)]].box : Aabb{};
+    WideNode& w = wide_[index];
+    w.minX[k] = box.min.x, w.minY[k] = box.min.y, w.minZ[k] = box.min.z;
+    w.maxX[k] = box.max.x, w.maxY[k] = box.max.y, w.maxZ[k] = box.max.z;
+    w.first[k] = 0;
+    w.count[k] = 0;
+    if (k >= int(kids.size())) continue;
+    const Bvh::Node& c = nodes[kids[size_t(k)]];
+    if (c.leaf()) {
+      w.first[k] = c.offset;
+      w.count[k] = c.count;
+    } else {
+      const uint32_t child = collapse(kids[size_t(k)]);  // may move wide_: index again
+      wide_[index].first[k] = child;
+    }
+  }
+  return index;
 }
 
 TriangleHit TriangleMeshDistance::nearest(const glm::vec3& p) const {
@@ -161,10 +217,82 @@ TriangleHit TriangleMeshDistance::nearest(const glm::vec3& p, uint32_t hint) con
   float limit = std::numeric_limits<float>::infinity();
   const bool hinted = hint < triangleCount() && std::isfinite(p.x + p.y + p.z);
   if (hinted) limit = triangleDistance(hint) * (1.0f + 1e-5f) + 1e-30f;
-  // The box's signed distance never exceeds the distance to a triangle inside it, which is the
-  // pruning bound Bvh::nearest() requires (it also skips items by their own boxes).
-  float d = bvh_.nearest(
-      p, [&](uint32_t t, float) { return triangleDistance(t); }, limit, &best);
+  // Ordered depth-first over the wide tree: a node's four boxes are measured at once (signed
+  // squared distances, detail::signedDistanceSquaredBox's arithmetic lane by lane), the nearest
+  // child below the bound is entered and the others are stacked nearest on top, each dropped on
+  // pop once the best has improved past its bound. A box's signed distance never exceeds the
+  // distance to a triangle inside it, so nothing that could win is pruned.
+  float d = limit;
+  float bestSq = detail::signedSquare(limit);
+  struct Entry {
+    uint32_t first, count;  // count 0: inner node first
+    float bound;
+  };
+  Entry stack[3 * Bvh::kMaxDepth + 4];
+  int top = 0;
+  Entry cur{0, 0, -std::numeric_limits<float>::infinity()};
+  const std::vector<uint32_t>& items = bvh_.items();
+  const std::vector<Aabb>& itemBoxes = bvh_.itemBoxes();
+  while (!wide_.empty()) {
+    if (cur.bound < bestSq) {
+      if (cur.count != 0) {
+        for (uint32_t k = cur.first, end = cur.first + cur.count; k < end; ++k) {
+          if (cur.count > 1 && !(detail::signedDistanceSquaredBox(itemBoxes[k], p) < bestSq))
+            continue;
+          const uint32_t t = items[k];
+          const float dt = triangleDistance(t);
+          if (dt < d) {
+            d = dt;
+            bestSq = detail::signedSquare(dt);
+            best = t;
+          }
+        }
+      } else {
+        const WideNode& n = wide_[cur.first];
+        alignas(16) float bound[4];
+#ifdef SPHEREMESH_WIDE_SSE
+        const __m128 zero = _mm_setzero_ps();
+        auto axis = [&](const float* lo, const float* hi, float c) {
+          const __m128 pc = _mm_set1_ps(c);
+          return _mm_max_ps(_mm_sub_ps(_mm_load_ps(lo), pc), _mm_sub_ps(pc, _mm_load_ps(hi)));
+        };
+        const __m128 qx = axis(n.minX, n.maxX, p.x), qy = axis(n.minY, n.maxY, p.y),
+                     qz = axis(n.minZ, n.maxZ, p.z);
+        const __m128 inside = _mm_max_ps(qx, _mm_max_ps(qy, qz));
+        const __m128 ox = _mm_max_ps(qx, zero), oy = _mm_max_ps(qy, zero),
+                     oz = _mm_max_ps(qz, zero);
+        const __m128 outside =
+            _mm_add_ps(_mm_add_ps(_mm_mul_ps(ox, ox), _mm_mul_ps(oy, oy)), _mm_mul_ps(oz, oz));
+        const __m128 in = _mm_sub_ps(zero, _mm_mul_ps(inside, inside));
+        const __m128 isInside = _mm_cmple_ps(inside, zero);
+        _mm_store_ps(bound, _mm_or_ps(_mm_and_ps(isInside, in), _mm_andnot_ps(isInside, outside)));
+#else
+        for (int k = 0; k < 4; ++k) {
+          Aabb box;
+          box.min = {n.minX[k], n.minY[k], n.minZ[k]};
+          box.max = {n.maxX[k], n.maxY[k], n.maxZ[k]};
+          bound[k] = detail::signedDistanceSquaredBox(box, p);
+        }
+#endif
+        // The children below the bound, nearest first (insertion sort; ties keep slot order).
+        Entry next[4];
+        int count = 0;
+        for (int k = 0; k < 4; ++k) {
+          if (!(bound[k] < bestSq)) continue;
+          int at = count++;
+          for (; at > 0 && next[at - 1].bound > bound[k]; --at) next[at] = next[at - 1];
+          next[at] = {n.first[k], n.count[k], bound[k]};
+        }
+        if (count > 0) {
+          for (int k = count - 1; k > 0; --k) stack[top++] = next[k];
+          cur = next[0];
+          continue;
+        }
+      }
+    }
+    if (top == 0) break;
+    cur = stack[--top];
+  }
   if (best == UINT32_MAX) {
     if (!hinted) return hit;  // No faces, or a non-finite query point.
     best = hint;

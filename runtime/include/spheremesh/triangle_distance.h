@@ -67,7 +67,17 @@ class TriangleMeshDistance {
   size_t triangleCount() const { return corners_.size() / 3; }
 
  private:
+  // bvh_ collapsed to four children per node (boxes as structure of arrays, tested four at a
+  // time): the queries walk this tree; bvh_ keeps the items (triangle indices and boxes).
+  struct WideNode {
+    alignas(16) float minX[4], minY[4], minZ[4], maxX[4], maxY[4], maxZ[4];
+    uint32_t first[4];  // inner: the child's index in wide_; leaf: its first entry in bvh_ items
+    uint32_t count[4];  // leaf: its number of items; inner and empty slots: 0
+  };
+  uint32_t collapse(uint32_t node);
+
   Bvh bvh_;
+  std::vector<WideNode> wide_;
   std::vector<glm::vec3> corners_;  // Three per triangle, in mesh order.
   std::vector<uint8_t> thin_;       // Per triangle: evaluate in double (see the source).
 };
