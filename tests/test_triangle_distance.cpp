@@ -190,29 +190,33 @@ TriangleMesh randomSoup(uint64_t seed, int triangles) {
   return m;
 }
 
+// Sizes 1 and 3 (degenerate trees: a root that is a leaf, a wide node with empty slots), 6 (one
+// level of four children, some leaves) and 300 (deep), soups with degenerate triangles.
 TEST(TriangleMeshDistance, MatchesBruteForceOverAllTriangles) {
-  const TriangleMesh mesh = randomSoup(21, 300);
-  const TriangleMeshDistance tmd(mesh);
-  ASSERT_EQ(tmd.triangleCount(), mesh.triangles.size());
-  Rng rng(22);
-  for (int k = 0; k < 2000; ++k) {
-    const glm::vec3 p = randomPoint(rng, 4.5f);
-    float best2 = std::numeric_limits<float>::infinity();
-    for (const glm::uvec3& t : mesh.triangles)
-      best2 =
-          std::min(best2, pointTriangleDistanceSquared(p, mesh.positions[t.x], mesh.positions[t.y],
-                                                       mesh.positions[t.z]));
-    const TriangleHit hit = tmd.nearest(p);
-    ASSERT_LT(hit.triangle, mesh.triangles.size());
-    // Well-shaped triangles are evaluated in float inside the BVH: equal up to rounding.
-    const float tol = 2e-6f * (1.0f + glm::length(p));
-    EXPECT_NEAR(hit.distance, std::sqrt(best2), tol) << k;
-    // The reported triangle and point realise the distance.
-    const glm::uvec3& t = mesh.triangles[hit.triangle];
-    EXPECT_NEAR(std::sqrt(pointTriangleDistanceSquared(p, mesh.positions[t.x], mesh.positions[t.y],
-                                                       mesh.positions[t.z])),
-                std::sqrt(best2), tol);
-    EXPECT_NEAR(glm::length(hit.point - p), hit.distance, 1e-5f * (1 + hit.distance));
+  for (int size : {1, 3, 6, 300}) {
+    const TriangleMesh mesh = randomSoup(21, size);
+    const TriangleMeshDistance tmd(mesh);
+    ASSERT_EQ(tmd.triangleCount(), mesh.triangles.size());
+    Rng rng(22);
+    for (int k = 0; k < (size < 300 ? 300 : 2000); ++k) {
+      const glm::vec3 p = randomPoint(rng, 4.5f);
+      float best2 = std::numeric_limits<float>::infinity();
+      for (const glm::uvec3& t : mesh.triangles)
+        best2 =
+            std::min(best2, pointTriangleDistanceSquared(p, mesh.positions[t.x],
+                                                         mesh.positions[t.y], mesh.positions[t.z]));
+      const TriangleHit hit = tmd.nearest(p);
+      ASSERT_LT(hit.triangle, mesh.triangles.size());
+      // Well-shaped triangles are evaluated in float inside the BVH: equal up to rounding.
+      const float tol = 2e-6f * (1.0f + glm::length(p));
+      EXPECT_NEAR(hit.distance, std::sqrt(best2), tol) << k;
+      // The reported triangle and point realise the distance.
+      const glm::uvec3& t = mesh.triangles[hit.triangle];
+      EXPECT_NEAR(std::sqrt(pointTriangleDistanceSquared(p, mesh.positions[t.x],
+                                                         mesh.positions[t.y], mesh.positions[t.z])),
+                  std::sqrt(best2), tol);
+      EXPECT_NEAR(glm::length(hit.point - p), hit.distance, 1e-5f * (1 + hit.distance));
+    }
   }
 }
 
