@@ -673,15 +673,24 @@ void PhysicsWorld::detectBodyContacts(float dt) {
             (glm::dot(b.linearVelocity, b.linearVelocity) > 0.0f ||
              glm::dot(b.angularVelocity, b.angularVelocity) > 0.0f));
   };
+  // The boxes in sweep order, axis by axis (the inner loop reads consecutive floats). Along the
+  // sweep axis a later box starts at or after this one and, by the loop's condition, before its
+  // end: it overlaps there, so only the other two axes are tested.
+  const int axis1 = (axis + 1) % 3, axis2 = (axis + 2) % 3;
+  std::vector<float> sweepMin(n), sweepMax(n), min1(n), max1(n), min2(n), max2(n);
+  for (size_t k = 0; k < n; ++k) {
+    const Aabb& box = boxes[order[k]];
+    sweepMin[k] = box.min[axis], sweepMax[k] = box.max[axis];
+    min1[k] = box.min[axis1], max1[k] = box.max[axis1];
+    min2[k] = box.min[axis2], max2[k] = box.max[axis2];
+  }
   std::vector<std::pair<uint32_t, uint32_t>> pairs;
   for (size_t k = 0; k < n; ++k) {
     uint32_t i = order[k];
-    for (size_t m = k + 1; m < n && boxes[order[m]].min[axis] <= boxes[i].max[axis]; ++m) {
+    const float end = sweepMax[k], lo1 = min1[k], hi1 = max1[k], lo2 = min2[k], hi2 = max2[k];
+    for (size_t m = k + 1; m < n && sweepMin[m] <= end; ++m) {
+      if (lo1 > max1[m] || min1[m] > hi1 || lo2 > max2[m] || min2[m] > hi2) continue;
       uint32_t j = order[m];
-      const Aabb &a = boxes[i], &b = boxes[j];
-      if (a.min.x > b.max.x || b.min.x > a.max.x || a.min.y > b.max.y || b.min.y > a.max.y ||
-          a.min.z > b.max.z || b.min.z > a.max.z)
-        continue;
       const RigidBody &bi = bodies_[i], &bj = bodies_[j];
       if (!active(bi) && !active(bj)) continue;
       if (bi.type != RigidBodyType::Dynamic && bj.type != RigidBodyType::Dynamic) continue;
