@@ -44,8 +44,8 @@ TEST(Determinism, RigidSceneHashIsPinned) {
   uint64_t a = run(sm::demo::Scene::Rigid, 120), b = run(sm::demo::Scene::Rigid, 120);
   std::printf("rigid hash %016llx\n", (unsigned long long)a);
   EXPECT_EQ(a, b);
-  // Re-pinned: static friction's cone shared over each contact group.
-  EXPECT_EQ(a, 0x8d6bb3ac2e4bf667ull);
+  // Re-pinned: static friction's references carried across steps.
+  EXPECT_EQ(a, 0xebe8cd0195db9820ull);
 }
 
 TEST(Determinism, DifferentInputGivesADifferentHash) {

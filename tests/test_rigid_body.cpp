@@ -247,8 +247,9 @@ TEST(RigidBody, BodiesOnAnInclineBelowTheFrictionAngleStayPut) {
 // BodiesCreatedOverlappingAreEasedApartNotThrown); with the overlap released at
 // maxDepenetrationSpeed, 1 of 60 moved (8 of 120; at most 3.2 mm, 19.7 before); with the
 // friction cone shared over each contact group (BodiesOnAnInclineBelowTheFrictionAngleStayPut),
-// 4 of 60 (14 of 120; 29 against 27 in the next 120 starts). The count is itself chaotic (any
-// change of rounding moves it), hence a bound above it.
+// 4 of 60 (14 of 120; 29 against 27 in the next 120 starts); with static friction's reference
+// carried from step to step (carryFrictionReferences), 0 of 60 (0 of 120, and 0 of the next 120).
+// The count is itself chaotic (any change of rounding moves it), hence a bound above it.
 TEST(RigidBody, DroppedStarsComeToRest) {
   int moving = 0;
   for (int k = 0; k < 60; ++k) {
@@ -274,7 +275,40 @@ TEST(RigidBody, DroppedStarsComeToRest) {
       moved = std::max(moved, glm::length(w.body(ids[i]).position - landed[i]));
     if (moved > 0.003f) ++moving;
   }
-  EXPECT_LE(moving, 10);
+  EXPECT_LE(moving, 3);
+}
+
+// A pile of 216 stars (six layers of 6 x 6, dropped from up to 2.3 m; the benchmark's pile is
+// 1000) comes to rest and falls asleep as one island, in two starts that differ in the stars'
+// orientations. Oracle: a heap of bodies with friction stops. With a new friction reference in
+// every step the slip each step left added up: the heap slumped on for seconds (the 1000-body
+// pile at about 3 mm/s 15 s after the drop, never asleep); this pile fell asleep after 9.3 s in
+// one start and not within 15 s in the other. Now after 3.5-3.6 s; the bound is 8 s.
+TEST(RigidBody, PileOfStarsFallsAsleep) {
+  for (float turn : {0.70f, 0.71f}) {
+    sm::PhysicsWorld w;
+    const auto shape = star();
+    int n = 0;
+    for (int y = 0; y < 6; ++y)
+      for (int z = 0; z < 6; ++z)
+        for (int x = 0; x < 6; ++x, ++n) {
+          sm::RigidBodyDef d;
+          d.shape = shape;
+          d.density = 500.0f;
+          d.position = {0.45f * float(x) + 0.02f * float(y % 3), 0.3f + 0.4f * float(y),
+                        0.45f * float(z)};
+          d.orientation = glm::angleAxis(turn * float(n), glm::normalize(glm::vec3(1, 2, 3)));
+          w.createBody(d);
+        }
+    int step = 0;
+    do {  // (the counts are of the last step: none before the first)
+      w.step();
+      ++step;
+    } while (step < 480 && w.stats().awakeBodies > 0);
+    EXPECT_EQ(w.stats().awakeBodies, 0u) << "turn " << turn;
+    EXPECT_LT(step, 480) << "turn " << turn;
+    for (uint32_t i = 0; i < uint32_t(n); ++i) EXPECT_TRUE(finite(w.body({i}).position));
+  }
 }
 
 // Stars created overlapping (degenerate: deep overlap at creation, as a game spawning into the

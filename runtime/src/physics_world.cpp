@@ -32,6 +32,12 @@ constexpr ShapeSettings kColliderShape{.rayPieces = false};
 
 constexpr uint32_t kGround = UINT32_MAX;
 
+// RigidContact::feature: a sample index k of body a against primitive q of b, (k << 8) | q (q of
+// a small shape, below 255), or (k << 8) | 255 against b's nearest primitive; a cone pair's
+// interior witness, kFeatureWitness | (p << 8) | q.
+constexpr uint32_t kFeatureNearest = 255u;
+constexpr uint32_t kFeatureWitness = 1u << 31;
+
 bool finite(glm::vec3 v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
@@ -63,6 +69,16 @@ void moveAndTurn(RigidBody& b, glm::vec3 dx, glm::vec3 w) {
   // corrections; a larger turn is normalised exactly.
   const float q2 = glm::dot(q, q);
   b.orientation = std::abs(q2 - 1.0f) < 1e-4f ? q * (1.5f - 0.5f * q2) : glm::normalize(q);
+}
+
+// A bound on the turn from unit orientation @p then to @p now, as it moves points: a point at
+// distance R from the centre moves by at most R times it. With dq = now - then (or now + then,
+// the same rotation) and the turn theta, |dq| = 2 sin(theta / 4), and the chord 2 R sin(theta /
+// 2) <= 4 R sin(theta / 4) = 2 R |dq|. From the differences, which are exact for nearby
+// quaternions (1 - dot would lose every digit of a small turn).
+float turnSince(const glm::quat& now, const glm::quat& then) {
+  const glm::quat d = glm::dot(now, then) >= 0.0f ? now - then : now + then;
+  return 2.0f * std::sqrt(glm::dot(d, d));
 }
 
 void applyPositionImpulse(RigidBody& b, const glm::mat3& invInertia, glm::vec3 r, glm::vec3 p) {
@@ -333,6 +349,11 @@ glm::vec3 closestBarycentric(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c)
 struct PhysicsWorld::RigidContact {
   uint32_t a = 0, b = kGround;
   uint32_t collider = kGround;  // deforming collider index, or kGround when not one
+  // Which contact of its group this is, the same from step to step while the same features
+  // touch (kFeature* below): a sticking contact keeps its friction reference across steps.
+  uint32_t feature = 0;
+  bool touched = false;
+  bool referenced = false;      // refXA... hold the pose of its present touch (unset while apart)
   glm::vec3 sampleLocal{0.0f};  // a's sample centre, body-local
   float sampleRadius = 0.0f;
   glm::vec3 anchor{0.0f};  // b-local surface point, deforming world point at step end, or unused
@@ -350,8 +371,9 @@ struct PhysicsWorld::RigidContact {
   glm::vec3 turnA{0.0f}, turnB{0.0f};
   float wN = 0.0f;
   // Static friction's reference: the bodies' pose at the start of the substep in which this
-  // touch was first corrected (moved to the pose then whenever it slides), and that time since
-  // the step start.
+  // touch was first corrected, in this step or an earlier one (carryFrictionReferences()),
+  // moved to the pose then whenever it slides; and that time since the step start (read for
+  // deforming colliders only, whose references are not carried).
   glm::vec3 refXA{0.0f}, refXB{0.0f};
   glm::quat refQA{1.0f, 0.0f, 0.0f, 0.0f}, refQB{1.0f, 0.0f, 0.0f, 0.0f};
   float refTime = 0.0f;
@@ -359,8 +381,6 @@ struct PhysicsWorld::RigidContact {
   // The overlap found at detection (0 against a deforming collider, whose own motion makes it):
   // the position solve takes it out no faster than maxDepenetrationSpeed.
   float held = 0.0f;
-  bool touched = false;
-  bool referenced = false;  // refXA... hold the pose of its present touch (unset while apart)
 
   // Takes a's (and b's, unless null) pose at the start of the substep (@p substepStart) or now
   // as static friction's reference, at @p time since the step start.
@@ -554,6 +574,9 @@ void PhysicsWorld::setBodyTransform(RigidBodyId id, glm::vec3 position, glm::qua
   b.previousOrientation = b.orientation;
   b.awake = true;
   b.sleepTime = 0.0f;
+  // Moved by hand: its contacts' friction references are of the old pose.
+  for (RigidContact& c : bodyContacts_)
+    if (c.a == id.index || c.b == id.index) c.referenced = false;
 }
 
 int PhysicsWorld::update(float elapsed) {
@@ -608,6 +631,16 @@ void PhysicsWorld::updateColliders(float dt) {
 }
 
 void PhysicsWorld::detectBodyContacts(float dt) {
+  // The friction references of last step's touching contacts, by group and feature, for
+  // carryFrictionReferences().
+  carried_.clear();
+  for (const RigidContact& c : bodyContacts_)
+    if (c.referenced && c.collider == kGround)
+      carried_.push_back({c.a, c.b, c.feature, c.normal, c.refXA, c.refXB, c.refQA, c.refQB});
+  std::sort(carried_.begin(), carried_.end(),
+            [](const CarriedReference& x, const CarriedReference& y) {
+              return std::tie(x.a, x.b, x.feature) < std::tie(y.a, y.b, y.feature);
+            });
   bodyContacts_.clear();
   const size_t n = bodies_.size();
   for (RigidBody& b : bodies_) b.sweptDistance = b.sweptAngle = 0.0f;
@@ -785,6 +818,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
   struct WitnessContact {
     glm::vec3 sampleLocal, anchor, normal;
     float sampleRadius, gap, reach;
+    uint32_t feature;  // kFeatureWitness | (cone of i << 8) | cone of j
   };
   std::vector<WitnessContact> witnessesIJ, witnessesJI;
   auto coneWitnesses = [&](uint32_t i, uint32_t j, float margin, uint64_t pairs) {
@@ -806,7 +840,8 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       const Sphere a0{aToB * la0.center + aOriginInB, la0.radius};
       const Sphere a1{aToB * la1.center + aOriginInB, la1.radius};
       for (uint32_t rest = row; rest != 0; rest &= rest - 1) {
-        const Primitive& cb = primsB[std::countr_zero(rest)];
+        const uint32_t pb = uint32_t(std::countr_zero(rest));
+        const Primitive& cb = primsB[pb];
         if (cb.kind != PrimitiveKind::RoundCone) continue;
         ConeWitness w;
         if (!coneInteriorWitness(a0, a1, cb.corners[0], cb.corners[1], margin, &w) ||
@@ -819,11 +854,13 @@ void PhysicsWorld::detectBodyContacts(float dt) {
         const glm::vec3 onAxisA = a0.center + w.s * (a1.center - a0.center);
         const glm::vec3 centreA = la0.center + w.s * (la1.center - la0.center);
         witnessesIJ.push_back({centreA, onAxisB + rb * w.normal - b.localCenter, w.normal, ra,
-                               w.gap, glm::length(onAxisA - b.localCenter)});
+                               w.gap, glm::length(onAxisA - b.localCenter),
+                               kFeatureWitness | (pa << 8) | pb});
         // The same witness from j's side, in i's body frame (its origin is i's centre of mass).
         const glm::vec3 e = bToA * w.normal;
         witnessesJI.push_back({onAxisB - b.localCenter, centreA - ra * e, -e, rb, w.gap,
-                               glm::length(onAxisB - aOriginInB)});
+                               glm::length(onAxisB - aOriginInB),
+                               kFeatureWitness | (pb << 8) | pa});
       }
     }
   };
@@ -867,7 +904,9 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     const size_t first = bodyContacts_.size();
     float minGap = INFINITY;
     // Sample s of a, at p in b's frame, against b's closest point cp.
-    auto addSampleContact = [&](const Sphere& s, glm::vec3 p, const ClosestPoint& cp) {
+    auto addSampleContact = [&](const Sphere& s, glm::vec3 p, const ClosestPoint& cp,
+                                uint32_t feature) {
+      c.feature = feature;
       c.sampleLocal = s.center;
       c.sampleRadius = s.radius;
       c.anchor = cp.point - b.localCenter;
@@ -928,20 +967,21 @@ void PhysicsWorld::detectBodyContacts(float dt) {
             repeated = glm::dot(apart, apart) <= same2 &&
                        glm::dot(earlier.normal, cp.normal) > 1.0f - 1e-6f;
           }
-          if (!repeated) addSampleContact(s, p, cp);
+          if (!repeated) addSampleContact(s, p, cp, (k << 8) | candidates[k2]);
         }
         continue;
       }
       if (small ? !nearestSmall(shape, candidates, candidateCount, p, limit, &cp)
                 : !nearestWithin(shape, p, limit, &cp, nullptr))
         continue;
-      addSampleContact(s, p, cp);
+      addSampleContact(s, p, cp, (k << 8) | kFeatureNearest);
     }
     // Between shapes without triangles the interior samples of a's segments are replaced by the
     // exact interior closest approach of each pair of cones (coneWitnesses below); the corner
     // spheres above (against each cone), both ways, hold every closest approach on an edge of
     // the pair's square.
     for (const WitnessContact& w : witnesses) {
+      c.feature = w.feature;
       c.sampleLocal = w.sampleLocal;
       c.sampleRadius = w.sampleRadius;
       c.anchor = w.anchor;
@@ -1093,6 +1133,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
         const Sphere& s = b.samples[k];
         float height = glm::dot(gn, b.toWorld(s.center)) - settings_.groundHeight - s.radius;
         if (height >= margin) continue;
+        c.feature = k << 8;
         c.sampleLocal = s.center;
         c.sampleRadius = s.radius;
         c.gap = height;
@@ -1102,6 +1143,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       addGroup(i, kGround, first, minGap);
     }
   }
+  carryFrictionReferences();
   for (RigidContact& c : bodyContacts_) {
     c.held = c.collider == kGround ? std::max(0.0f, -c.gap) : 0.0f;
     // Overlap left after this step's release: the body is still being eased out, whatever its
@@ -1274,6 +1316,44 @@ void PhysicsWorld::detectParticleContacts(float dt) {
 }
 
 // Müller et al. 2020, Algorithm 2, lines 4-12 (with the gyroscopic term of eq. 15).
+// A contact that was touching at the end of the last step (referenced: sticking, or the pose of
+// its last slide) and is found again between the same features keeps its static friction
+// reference, instead of taking a new one at its first correction in this step. With a new one
+// each step, the slip that a step's Gauss-Seidel pass left was never undone and added up: the
+// resting stacks crept, and the 1000-body pile slumped at about 3 mm/s 15 s after the drop and
+// never fell asleep. Not carried: a contact whose normal turned (it slid to another place of the
+// feature), one whose bodies turned since the reference (rolling: the body point at the contact
+// is another one; 0.02 rad), and contacts with deforming colliders (their surface velocity,
+// which the reference moves with, is the step's own).
+void PhysicsWorld::carryFrictionReferences() {
+  if (carried_.empty()) return;
+  const float kMaxTurn = 0.02f;
+  for (const ContactGroup& g : contactGroups_) {
+    if (g.deforming) continue;
+    // Last step's references of this body pair (or body and ground), a run of carried_.
+    auto [from, to] = std::equal_range(carried_.begin(), carried_.end(), CarriedReference{g.a, g.b},
+                                       [](const CarriedReference& x, const CarriedReference& y) {
+                                         return std::tie(x.a, x.b) < std::tie(y.a, y.b);
+                                       });
+    for (auto it = from; it != to; ++it) {
+      const CarriedReference& o = *it;
+      for (uint32_t ci = g.first; ci < g.end; ++ci) {
+        RigidContact& c = bodyContacts_[ci];
+        if (c.feature != o.feature) continue;
+        if (!(glm::dot(o.normal, c.normal) > 0.999f)) break;
+        if (!(turnSince(bodies_[g.a].orientation, o.refQA) < kMaxTurn)) break;
+        if (g.b != kGround && !(turnSince(bodies_[g.b].orientation, o.refQB) < kMaxTurn)) break;
+        c.refXA = o.refXA;
+        c.refQA = o.refQA;
+        c.refXB = o.refXB;
+        c.refQB = o.refQB;
+        c.referenced = true;
+        break;
+      }
+    }
+  }
+}
+
 void PhysicsWorld::integrateBodies(float h) {
   for (RigidBody& b : bodies_) {
     b.previousPosition = b.position;

@@ -225,6 +225,7 @@ class PhysicsWorld {
   struct ParticleHint;
   void updateColliders(float dt);
   void detectBodyContacts(float dt);
+  void carryFrictionReferences();
   void detectParticleContacts(float dt);
   void integrateBodies(float h);
   void refreshInverseInertia();
@@ -241,6 +242,13 @@ class PhysicsWorld {
   std::vector<Cloth> cloths_;
   std::vector<DeformingCollider> colliders_;
   std::vector<RigidContact> bodyContacts_;
+  // Static friction's reference of a contact touching at the end of the last step.
+  struct CarriedReference {
+    uint32_t a = 0, b = 0, feature = 0;
+    glm::vec3 normal{0.0f}, refXA{0.0f}, refXB{0.0f};
+    glm::quat refQA{1.0f, 0.0f, 0.0f, 0.0f}, refQB{1.0f, 0.0f, 0.0f, 0.0f};
+  };
+  std::vector<CarriedReference> carried_;  // sorted by (a, b, feature)
   std::vector<ContactGroup> contactGroups_;
   std::vector<ParticleContact> particleContacts_;
   std::vector<PlaneContact> planeContacts_;
