@@ -44,8 +44,9 @@ TEST(Determinism, RigidSceneHashIsPinned) {
   uint64_t a = run(sm::demo::Scene::Rigid, 120), b = run(sm::demo::Scene::Rigid, 120);
   std::printf("rigid hash %016llx\n", (unsigned long long)a);
   EXPECT_EQ(a, b);
-  // Re-pinned: static friction's references carried across steps.
-  EXPECT_EQ(a, 0xebe8cd0195db9820ull);
+  // Re-pinned: static friction's references carried across steps, dynamic friction capped with
+  // the velocity solve's normal push.
+  EXPECT_EQ(a, 0x30fae396b2552544ull);
 }
 
 TEST(Determinism, DifferentInputGivesADifferentHash) {

@@ -126,6 +126,28 @@ TEST(RigidBody, FrictionStopsASlidingSlabAtTheCoulombDistance) {
   EXPECT_NEAR(w.body(b).position.x, expected, 0.1f * expected);
   EXPECT_LT(std::abs(w.body(b).linearVelocity.x), 0.05f);
 
+  // From 1 m/s on flat ground and up and down a 15-degree slope (mu 0.4): the distance to rest
+  // within 3% of Coulomb's v^2 / (2 (mu g cos + g sin)) (down: 0.400 m, the difference of two
+  // nearly equal decelerations, so 1% weaker friction is 3% farther). Capped on the position
+  // solve's multipliers alone (0.95 of the weight), the slab went 5.7%, 3.2% and 18% too far.
+  for (float degrees : {0.0f, 15.0f, -15.0f}) {
+    const float th = glm::radians(degrees);
+    sm::PhysicsSettings tilted;
+    tilted.gravity = 9.81f * glm::vec3(-std::sin(th), -std::cos(th), 0.0f);
+    sm::PhysicsWorld ws(tilted);
+    sm::RigidBodyDef e;
+    e.shape = slab(0.4f, 0.3f, 0.05f);
+    e.position = {0, 0.05f, 0};
+    e.density = 500.0f;
+    e.allowSleep = false;
+    e.linearVelocity = {1, 0, 0};  // up the slope for positive angles
+    const sm::RigidBodyId id = ws.createBody(e);
+    for (int i = 0; i < 180; ++i) ws.step();
+    const float coulomb = 1.0f / (2.0f * 9.81f * (0.4f * std::cos(th) + std::sin(th)));
+    EXPECT_NEAR(ws.body(id).position.x, coulomb, 0.03f * coulomb) << degrees << " degrees";
+    EXPECT_LT(std::abs(ws.body(id).linearVelocity.x), 0.01f) << degrees << " degrees";
+  }
+
   sm::PhysicsWorld slippery([] {
     sm::PhysicsSettings s0;
     s0.groundDynamicFriction = 0.0f;
@@ -543,10 +565,10 @@ TEST(RigidBody, BodyRidesARisingDeformingCollider) {
 // slip relative to it). Oracle: Coulomb. Slipping at mu_d = 0.4 the slab gains the platform's
 // speed in v / (mu_d g) = 0.10 s, after v^2 / (2 mu_d g) = 20 mm of slip; then static friction
 // (mu_s 0.6, no force needed at constant speed) carries it: its speed is the platform's and its
-// place on the platform does not change. Checked: the slip within 15-30 mm (22 mm: sliding
-// friction is a little weak, benchmarks/README.md); the speed within 0.01 m/s of 0.4 and the
-// place within 1 mm from 0.5 s after the start on (with the surface's motion left out of the
-// reference, static friction holds the slab back and both fail).
+// place on the platform does not change. Checked: the slip within 10% of Coulomb's (20.6 mm; 22
+// mm while dynamic friction ignored the velocity solve's normal push); the speed within 0.01 m/s of
+// 0.4 and the place within 1 mm from 0.5 s after the start on (with the surface's motion left out
+// of the reference, static friction holds the slab back and both fail).
 TEST(RigidBody, BodyIsCarriedByASlidingDeformingColliderAfterSlippingAsCoulombSays) {
   sm::PhysicsWorld w;
   sm::SphereMesh platform = slabMesh(4.0f, 2.0f, 0.1f, {0, 0.5f, 0});
@@ -568,8 +590,8 @@ TEST(RigidBody, BodyIsCarriedByASlidingDeformingColliderAfterSlippingAsCoulombSa
     }
   }
   const float slip = start - carried;
-  EXPECT_GT(slip, 0.015f);
-  EXPECT_LT(slip, 0.030f);
+  const float coulomb = 0.4f * 0.4f / (2.0f * 0.4f * 9.81f);
+  EXPECT_NEAR(slip, coulomb, 0.1f * coulomb);
   EXPECT_LT(std::abs(w.body(b).position.z - 0.1f), 0.002f);  // carried straight, not turned
 }
 

@@ -1680,10 +1680,16 @@ void PhysicsWorld::updateBodyVelocities(float h) {
   }
 }
 
-// Section 3.6: dynamic friction and restitution on contacts active in this substep. Friction is
-// capped on the impulse (mu lambda / h, the normal impulse of the position solve) and turned into
-// a velocity change through the tangential effective mass, so contacts that share a load (the
-// corners of a resting face) share its friction too.
+// Section 3.6: restitution and dynamic friction on contacts active in this substep, the normal
+// first. Friction is capped on the impulse, mu times the contact's normal impulse (lambda / h of
+// the position solve plus the push of this solve's normal correction), and turned into a
+// velocity change through the tangential effective mass, so contacts that share a load (the
+// corners of a resting face) share its friction too. The position solve's multipliers carry only
+// about 0.95 of a resting body's weight (one Gauss-Seidel pass); capped on them alone (friction
+// first, as before), a slab sliding from 1 m/s went 5.7% too far on flat ground and 18% too far
+// down a 15-degree slope (mu 0.4); now 0.6% and 0.9% (benchmarks/README.md). While the friction
+// references were renewed every step this made the resting stacks creep more (14 -> 27-43 of
+// 120 moving); carried over (carryFrictionReferences), none of 240 moves either way.
 void PhysicsWorld::solveBodyVelocities(float h) {
   const glm::mat3 zeroInertia(0.0f);
   const float restThreshold = 2.0f * glm::length(settings_.gravity) * h;
@@ -1708,15 +1714,6 @@ void PhysicsWorld::solveBodyVelocities(float h) {
         return pointVelocity(a, c.rA) - vB;
       };
       const glm::vec3 n = c.n;
-      glm::vec3 v = relative();
-      glm::vec3 vt = v - glm::dot(n, v) * n;
-      float vtl = glm::length(vt);
-      if (vtl > 1e-9f) {
-        glm::vec3 t = vt / vtl;
-        const Lever tA = lever(a, iA, c.rA, t), tB = b ? lever(*b, iB, c.rB, t) : Lever{};
-        float w = tA.w + tB.w;
-        if (w > 0.0f) apply(tA, tB, -std::min(c.dynamicFriction * c.lambda / h, vtl / w));
-      }
       float e = std::abs(c.vnBefore) <= restThreshold ? 0.0f : c.restitution;
       float vn = glm::dot(n, relative());
       // Up to the restitution target, and down to it only from above the separation speed
@@ -1729,8 +1726,20 @@ void PhysicsWorld::solveBodyVelocities(float h) {
       const float target = std::max(-e * c.vnBefore, 0.0f);
       const float ceiling = std::max(target, settings_.maxSeparationSpeed);
       const float dvn = vn < target ? target - vn : vn > ceiling ? ceiling - vn : 0.0f;
-      if (c.wN > 0.0f && dvn != 0.0f)
+      float push = 0.0f;  // the normal impulse of this correction, when it pushes apart
+      if (c.wN > 0.0f && dvn != 0.0f) {
         apply(Lever{n, c.turnA, 0.0f}, Lever{n, c.turnB, 0.0f}, dvn / c.wN);
+        push = std::max(0.0f, dvn / c.wN);
+      }
+      const glm::vec3 v = relative();
+      const glm::vec3 vt = v - glm::dot(n, v) * n;
+      const float vtl = glm::length(vt);
+      if (vtl > 1e-9f) {
+        const glm::vec3 t = vt / vtl;
+        const Lever tA = lever(a, iA, c.rA, t), tB = b ? lever(*b, iB, c.rB, t) : Lever{};
+        const float w = tA.w + tB.w;
+        if (w > 0.0f) apply(tA, tB, -std::min(c.dynamicFriction * (c.lambda / h + push), vtl / w));
+      }
     }
   }
 }
