@@ -106,8 +106,9 @@ void BM_RigidPile(benchmark::State& state) {
 BENCHMARK(BM_RigidPile)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(30);
 
 // The same pile over its life, after @p warm-up steps: 0 (the layers still falling apart from
-// each other) and 300 (5 s: landed, but never all asleep: its one island keeps creeping, median
-// speed about 1 cm/s).
+// each other) and 300 (5 s: landed, and asleep, its one island, since between 4 and 5 s; until
+// static friction's references were carried from step to step it crept on at a few mm/s and
+// never slept).
 void BM_RigidPileAfter(benchmark::State& state) {
   sm::PhysicsWorld world;
   auto shape = std::make_shared<const sm::Shape>(starMesh());

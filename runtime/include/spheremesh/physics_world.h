@@ -16,8 +16,12 @@
 /// other, each measured at the pose its predecessors left (Gauss-Seidel), and static friction
 /// undoes a contact point's tangential slip since the start of the substep in which it touched
 /// (or last slid), so that what the other contacts' corrections push along over the substeps is
-/// undone too and a resting stack does not creep; its cone is the group's (the contacts stick
-/// while what they need adds up to mu_s times the group's normal correction). An overlap that a
+/// undone too and a resting stack does not creep; that reference is carried from step to step
+/// while the same features stay in touch (not across a turn of the bodies, which would make
+/// rolling slip), so the slip a step leaves is undone in the next, and a pile comes to rest and
+/// sleeps. Its cone is the group's (the contacts stick while what they need adds up to mu_s
+/// times the group's normal correction). Dynamic friction, in the velocity solve, is capped at
+/// mu_d times the contact's normal impulse of both solves. An overlap that a
 /// step starts with (bodies created into each other or the ground) is taken out at no more than
 /// maxDepenetrationSpeed over the substeps, not at once: corrected at a corner in one substep it
 /// turned bodies about that corner and threw them. The speculative margin of a pair is the larger
