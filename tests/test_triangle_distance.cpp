@@ -242,8 +242,43 @@ TEST(TriangleMeshDistance, HintedQueryGivesTheUnhintedAnswer) {
       ASSERT_EQ(hinted.point, plain.point) << k;
     }
   }
-  // Degenerate: no faces, and a non-finite point, with a hint in range of nothing.
+  // Degenerate: points on the mesh (distance 0, where the bound is 0: found in review, the hint
+  // won over the first triangle met), at shared corners and edge midpoints of a grid of squares
+  // in z = 0 (flat, axis-aligned boxes) and of the soup, with every triangle as the hint.
+  TriangleMesh grid;
+  for (int y = 0; y <= 3; ++y)
+    for (int x = 0; x <= 3; ++x) grid.positions.push_back({float(x), float(y), 0.0f});
+  for (uint32_t y = 0; y < 3; ++y)
+    for (uint32_t x = 0; x < 3; ++x) {
+      const uint32_t c = 4 * y + x;
+      grid.triangles.push_back({c, c + 1, c + 5});
+      grid.triangles.push_back({c, c + 5, c + 4});
+    }
+  for (const TriangleMesh* m : {static_cast<const TriangleMesh*>(&grid), &mesh}) {
+    const TriangleMeshDistance on(*m);
+    std::vector<glm::vec3> points = m->positions;
+    for (const glm::uvec3& t : m->triangles)
+      for (int k = 0; k < 3; ++k)
+        points.push_back(0.5f * (m->positions[t[k]] + m->positions[t[(k + 1) % 3]]));
+    for (const glm::vec3& p : points) {
+      const TriangleHit plain = on.nearest(p);
+      for (uint32_t hint = 0; hint < on.triangleCount(); hint += m == &grid ? 1 : 7) {
+        const TriangleHit hinted = on.nearest(p, hint);
+        ASSERT_EQ(hinted.triangle, plain.triangle) << "hint " << hint;
+        ASSERT_EQ(hinted.distance, plain.distance);
+      }
+    }
+  }
+  // No faces, with a hint in range of nothing; non-finite points (infinite ones compute with
+  // the traps on: a mesh small enough to leave empty slots in the root, hinted and not).
   EXPECT_EQ(TriangleMeshDistance{}.nearest({0, 0, 0}, 0).triangle, UINT32_MAX);
+  const float inf = std::numeric_limits<float>::infinity();
+  const TriangleMeshDistance small(randomSoup(27, 3));
+  for (const glm::vec3 p : {glm::vec3(inf, 0, 0), glm::vec3(inf, -inf, 0), glm::vec3(0, 0, -inf)}) {
+    EXPECT_EQ(small.nearest(p).triangle, UINT32_MAX);
+    EXPECT_EQ(small.nearest(p, 0).triangle, UINT32_MAX);
+    EXPECT_EQ(tmd.nearest(p, 0).triangle, UINT32_MAX);
+  }
   const float nan = std::numeric_limits<float>::quiet_NaN();
   test_support::FpTrapsOff nanOnPurpose;  // a NaN query raises FE_INVALID by definition
   EXPECT_EQ(tmd.nearest({nan, 0, 0}, 0).triangle, UINT32_MAX);

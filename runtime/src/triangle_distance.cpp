@@ -174,8 +174,8 @@ uint32_t TriangleMeshDistance::collapse(uint32_t node) {
   const uint32_t index = uint32_t(wide_.size());
   wide_.emplace_back();
   for (int k = 0; k < 4; ++k) {
-    // Empty slots get an empty box (min +inf, max -inf): its signed distance is +inf, never
-    // below a bound.
+    // Empty slots get an empty box (min +inf, max -inf): for a finite point its signed distance
+    // is +inf, never below a bound.
     const Aabb box = k < int(kids.size()) ? nodes[kids[size_t(k)]].box : Aabb{};
     WideNode& w = wide_[index];
     w.minX[k] = box.min.x, w.minY[k] = box.min.y, w.minZ[k] = box.min.z;
@@ -201,6 +201,9 @@ TriangleHit TriangleMeshDistance::nearest(const glm::vec3& p) const {
 
 TriangleHit TriangleMeshDistance::nearest(const glm::vec3& p, uint32_t hint) const {
   TriangleHit hit;
+  // A non-finite point has no nearest triangle (and would make inf - inf of the empty slots'
+  // boxes below, an invalid operation that the tests trap).
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return hit;
   uint32_t best = UINT32_MAX;
   auto triangleDistance = [&](uint32_t t) {
     const size_t s = 3 * size_t(t);
@@ -210,20 +213,24 @@ TriangleHit TriangleMeshDistance::nearest(const glm::vec3& p, uint32_t hint) con
     return std::sqrt(d2);
   };
   // A hint's distance, a little above it (1e-5 relative: far more than the rounding of the
-  // squared bounds compared below), as the search's starting bound: every triangle that the
-  // unbounded search could return lies below it, and the traversal order does not depend on the
-  // bound, so the first triangle met at the minimum (the answer without a hint) still wins; the
-  // bound only prunes boxes that could not hold it. Nothing found (rounding): the hint.
+  // squared bounds compared below; 1e-30 absolute, for a hint at distance 0), as the search's
+  // starting bound: every triangle that the unbounded search could return lies below it, and the
+  // traversal order does not depend on the bound, so the first triangle met at the minimum (the
+  // answer without a hint) still wins; the bound only prunes boxes that could not hold it.
+  // Nothing found (rounding): the hint.
   float limit = std::numeric_limits<float>::infinity();
-  const bool hinted = hint < triangleCount() && std::isfinite(p.x + p.y + p.z);
+  const bool hinted = hint < triangleCount();
   if (hinted) limit = triangleDistance(hint) * (1.0f + 1e-5f) + 1e-30f;
   // Ordered depth-first over the wide tree: a node's four boxes are measured at once (signed
   // squared distances, detail::signedDistanceSquaredBox's arithmetic lane by lane), the nearest
   // child below the bound is entered and the others are stacked nearest on top, each dropped on
   // pop once the best has improved past its bound. A box's signed distance never exceeds the
   // distance to a triangle inside it, so nothing that could win is pruned.
+  // The squared bound at least the smallest normal float: a hint at distance 0 (the point on
+  // the mesh) must still let in the boxes the point lies on (squared distance 0), or a triangle
+  // met before the hint in the unhinted walk would be missed.
   float d = limit;
-  float bestSq = detail::signedSquare(limit);
+  float bestSq = std::max(detail::signedSquare(limit), std::numeric_limits<float>::min());
   struct Entry {
     uint32_t first, count;  // count 0: inner node first
     float bound;
@@ -294,7 +301,7 @@ TriangleHit TriangleMeshDistance::nearest(const glm::vec3& p, uint32_t hint) con
     cur = stack[--top];
   }
   if (best == UINT32_MAX) {
-    if (!hinted) return hit;  // No faces, or a non-finite query point.
+    if (!hinted) return hit;  // No faces.
     best = hint;
     d = triangleDistance(hint);
   }
