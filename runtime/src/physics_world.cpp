@@ -34,7 +34,8 @@ constexpr uint32_t kGround = UINT32_MAX;
 
 // RigidContact::feature: a sample index k of body a against primitive q of b, (k << 8) | q (q of
 // a small shape, below 255), or (k << 8) | 255 against b's nearest primitive; a cone pair's
-// interior witness, kFeatureWitness | (p << 8) | q.
+// interior witness, kFeatureWitness | (p << 8) | q. Unique within a group while a body has fewer
+// than 2^23 samples (a sphere-mesh body has hundreds to thousands).
 constexpr uint32_t kFeatureNearest = 255u;
 constexpr uint32_t kFeatureWitness = 1u << 31;
 
@@ -635,7 +636,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
   // carryFrictionReferences().
   carried_.clear();
   for (const RigidContact& c : bodyContacts_)
-    if (c.referenced && c.collider == kGround)
+    if (c.referenced && c.touched && c.collider == kGround)
       carried_.push_back({c.a, c.b, c.feature, c.normal, c.refXA, c.refXB, c.refQA, c.refQB});
   std::sort(carried_.begin(), carried_.end(),
             [](const CarriedReference& x, const CarriedReference& y) {
@@ -1315,9 +1316,9 @@ void PhysicsWorld::detectParticleContacts(float dt) {
   stats_.particleContacts = uint32_t(particleContacts_.size() + planeContacts_.size());
 }
 
-// Müller et al. 2020, Algorithm 2, lines 4-12 (with the gyroscopic term of eq. 15).
-// A contact that was touching at the end of the last step (referenced: sticking, or the pose of
-// its last slide) and is found again between the same features keeps its static friction
+// A contact that touched in the last step and was not found apart since (referenced: sticking,
+// or the pose of its last slide; a contact of a group skipped throughout never touched) and is
+// found again between the same features keeps its static friction
 // reference, instead of taking a new one at its first correction in this step. With a new one
 // each step, the slip that a step's Gauss-Seidel pass left was never undone and added up: the
 // resting stacks crept, and the 1000-body pile slumped at about 3 mm/s 15 s after the drop and
@@ -1354,6 +1355,7 @@ void PhysicsWorld::carryFrictionReferences() {
   }
 }
 
+// Müller et al. 2020, Algorithm 2, lines 4-12 (with the gyroscopic term of eq. 15).
 void PhysicsWorld::integrateBodies(float h) {
   for (RigidBody& b : bodies_) {
     b.previousPosition = b.position;
@@ -1513,8 +1515,9 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       c.turnB = nB.turn;
       c.wN = nA.w + nB.w;
       if (!(c.wN > 0.0f)) continue;
-      // The first correction of this touch (the first in the step, or the first since the
-      // contact was last found apart): its static friction's reference is the bodies' pose at
+      // The first correction of this touch (the first in the step of a contact that nothing was
+      // carried for, or the first since the contact was last found apart): its static friction's
+      // reference is the bodies' pose at
       // the start of this substep (from the start of the step, a contact first touching late in
       // it counted the flight before as slip and threw a landing body back: a slab landing at
       // 0.5 m/s ended at -2.5 m/s, found in review).
@@ -1536,8 +1539,9 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
       // Static friction (section 3.5), after the group's normal corrections: undo the relative
       // tangential motion of the contact points while the needed multiplier stays within the
-      // friction cone. The motion is taken since the reference (the contact's first touch in
-      // this step, or its last substep of sliding), not since the start of the substep: what the
+      // friction cone. The motion is taken since the reference (the contact's first touch, in
+      // this step or carried from an earlier one, or its last substep of sliding), not since the
+      // start of the substep: what the
       // other contacts' corrections pushed a sticking point along in the substeps since (the
       // normal corrections of a body's other contacts, say) is undone too, where per substep it
       // stayed and added up to a creep (three stars dropped on one another: a body still moving
