@@ -73,6 +73,14 @@ bool finite(glm::vec3 v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
+// Settings whose ground is a slope of @p degrees, down towards -x: gravity tilted instead.
+sm::PhysicsSettings slope(float degrees) {
+  const float th = glm::radians(degrees);
+  sm::PhysicsSettings s;
+  s.gravity = 9.81f * glm::vec3(-std::sin(th), -std::cos(th), 0.0f);
+  return s;
+}
+
 sm::RigidBodyId drop(sm::PhysicsWorld& w, std::shared_ptr<const sm::Shape> s, glm::vec3 p,
                      float restitution = 0.0f) {
   sm::RigidBodyDef d;
@@ -132,9 +140,7 @@ TEST(RigidBody, FrictionStopsASlidingSlabAtTheCoulombDistance) {
   // solve's multipliers alone (0.95 of the weight), the slab went 5.7%, 3.2% and 18% too far.
   for (float degrees : {0.0f, 15.0f, -15.0f}) {
     const float th = glm::radians(degrees);
-    sm::PhysicsSettings tilted;
-    tilted.gravity = 9.81f * glm::vec3(-std::sin(th), -std::cos(th), 0.0f);
-    sm::PhysicsWorld ws(tilted);
+    sm::PhysicsWorld ws(slope(degrees));
     sm::RigidBodyDef e;
     e.shape = slab(0.4f, 0.3f, 0.05f);
     e.position = {0, 0.05f, 0};
@@ -215,10 +221,7 @@ TEST(RigidBody, FrictionBrakesAStarSpinningOnTheGround) {
 TEST(RigidBody, BodiesOnAnInclineBelowTheFrictionAngleStayPut) {
   const float r = 0.05f;
   for (float degrees : {10.0f, 20.0f, 25.0f, 35.0f}) {
-    const float th = glm::radians(degrees);
-    sm::PhysicsSettings s;
-    s.gravity = 9.81f * glm::vec3(-std::sin(th), -std::cos(th), 0.0f);
-    sm::PhysicsWorld w(s);
+    sm::PhysicsWorld w(slope(degrees));
     sm::RigidBodyDef d;
     d.shape = slab(0.4f, 0.3f, r);
     d.position = {0, r, 0};

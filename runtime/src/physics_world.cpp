@@ -641,7 +641,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
   std::sort(carried_.begin(), carried_.end(),
             [](const CarriedReference& x, const CarriedReference& y) {
               return std::tie(x.a, x.b, x.feature) < std::tie(y.a, y.b, y.feature);
-            });
+            });  // (a feature is unique within its group: a total order)
   bodyContacts_.clear();
   const size_t n = bodies_.size();
   for (RigidBody& b : bodies_) b.sweptDistance = b.sweptAngle = 0.0f;
@@ -1318,14 +1318,13 @@ void PhysicsWorld::detectParticleContacts(float dt) {
 
 // A contact that touched in the last step and was not found apart since (referenced: sticking,
 // or the pose of its last slide; a contact of a group skipped throughout never touched) and is
-// found again between the same features keeps its static friction
-// reference, instead of taking a new one at its first correction in this step. With a new one
-// each step, the slip that a step's Gauss-Seidel pass left was never undone and added up: the
-// resting stacks crept, and the 1000-body pile slumped at about 3 mm/s 15 s after the drop and
-// never fell asleep. Not carried: a contact whose normal turned (it slid to another place of the
-// feature), one whose bodies turned since the reference (rolling: the body point at the contact
-// is another one; 0.02 rad), and contacts with deforming colliders (their surface velocity,
-// which the reference moves with, is the step's own).
+// found again between the same features keeps its static friction reference, instead of taking
+// a new one at its first correction in this step. With a new one each step, the slip that a step's
+// Gauss-Seidel pass left was never undone and added up: the resting stacks crept, and the 1000-body
+// pile slumped at about 3 mm/s 15 s after the drop and never fell asleep. Not carried: a contact
+// whose normal turned (it slid to another place of the feature), one whose bodies turned since the
+// reference (rolling: the body point at the contact is another one; 0.02 rad), and contacts with
+// deforming colliders (their surface velocity, which the reference moves with, is the step's own).
 void PhysicsWorld::carryFrictionReferences() {
   if (carried_.empty()) return;
   const float kMaxTurn = 0.02f;
@@ -1336,21 +1335,20 @@ void PhysicsWorld::carryFrictionReferences() {
                                        [](const CarriedReference& x, const CarriedReference& y) {
                                          return std::tie(x.a, x.b) < std::tie(y.a, y.b);
                                        });
-    for (auto it = from; it != to; ++it) {
-      const CarriedReference& o = *it;
-      for (uint32_t ci = g.first; ci < g.end; ++ci) {
-        RigidContact& c = bodyContacts_[ci];
-        if (c.feature != o.feature) continue;
-        if (!(glm::dot(o.normal, c.normal) > 0.999f)) break;
-        if (!(turnSince(bodies_[g.a].orientation, o.refQA) < kMaxTurn)) break;
-        if (g.b != kGround && !(turnSince(bodies_[g.b].orientation, o.refQB) < kMaxTurn)) break;
-        c.refXA = o.refXA;
-        c.refQA = o.refQA;
-        c.refXB = o.refXB;
-        c.refQB = o.refQB;
-        c.referenced = true;
-        break;
-      }
+    if (from == to) continue;
+    for (uint32_t ci = g.first; ci < g.end; ++ci) {
+      RigidContact& c = bodyContacts_[ci];
+      const auto o =
+          std::find_if(from, to, [&](const CarriedReference& r) { return r.feature == c.feature; });
+      if (o == to || !(glm::dot(o->normal, c.normal) > 0.999f) ||
+          !(turnSince(bodies_[g.a].orientation, o->refQA) < kMaxTurn) ||
+          (g.b != kGround && !(turnSince(bodies_[g.b].orientation, o->refQB) < kMaxTurn)))
+        continue;
+      c.refXA = o->refXA;
+      c.refQA = o->refQA;
+      c.refXB = o->refXB;
+      c.refQB = o->refQB;
+      c.referenced = true;
     }
   }
 }
@@ -1517,10 +1515,9 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       if (!(c.wN > 0.0f)) continue;
       // The first correction of this touch (the first in the step of a contact that nothing was
       // carried for, or the first since the contact was last found apart): its static friction's
-      // reference is the bodies' pose at
-      // the start of this substep (from the start of the step, a contact first touching late in
-      // it counted the flight before as slip and threw a landing body back: a slab landing at
-      // 0.5 m/s ended at -2.5 m/s, found in review).
+      // reference is the bodies' pose at the start of this substep (from the start of the step, a
+      // contact first touching late in it counted the flight before as slip and threw a landing
+      // body back: a slab landing at 0.5 m/s ended at -2.5 m/s, found in review).
       if (!c.referenced) c.refer(a, b, true, end - h);
       const float lambda = dc / c.wN;
       applyPositionImpulse(a, nA, lambda);
@@ -1539,15 +1536,14 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       const glm::mat3& iB = b ? inverseInertia_[c.b] : zeroInertia;
       // Static friction (section 3.5), after the group's normal corrections: undo the relative
       // tangential motion of the contact points while the needed multiplier stays within the
-      // friction cone. The motion is taken since the reference (the contact's first touch, in
-      // this step or carried from an earlier one, or its last substep of sliding), not since the
-      // start of the substep: what the
-      // other contacts' corrections pushed a sticking point along in the substeps since (the
-      // normal corrections of a body's other contacts, say) is undone too, where per substep it
-      // stayed and added up to a creep (three stars dropped on one another: a body still moving
-      // after 5 s in 76 of 120 drops, 16 now). The body point at rA now (R localA = rA, so no
-      // turn is needed) against where that body point was at the reference (a deforming surface
-      // moved v_surface times the time since).
+      // friction cone. The motion is taken since the reference (the contact's first touch, in this
+      // step or carried from an earlier one, or its last substep of sliding), not since the start
+      // of the substep: what the other contacts' corrections pushed a sticking point along in the
+      // substeps since (the normal corrections of a body's other contacts, say) is undone too,
+      // where per substep it stayed and added up to a creep (three stars dropped on one another: a
+      // body still moving after 5 s in 76 of 120 drops, 16 now). The body point at rA now (R localA
+      // = rA, so no turn is needed) against where that body point was at the reference (a deforming
+      // surface moved v_surface times the time since).
       const glm::vec3 rA = c.rA, rB = c.rB;
       const glm::vec3 localA = glm::conjugate(a.orientation) * rA;
       const glm::vec3 movedA = (a.position + rA) - (c.refXA + c.refQA * localA);
@@ -1732,8 +1728,9 @@ void PhysicsWorld::solveBodyVelocities(float h) {
       const float dvn = vn < target ? target - vn : vn > ceiling ? ceiling - vn : 0.0f;
       float push = 0.0f;  // the normal impulse of this correction, when it pushes apart
       if (c.wN > 0.0f && dvn != 0.0f) {
-        apply(Lever{n, c.turnA, 0.0f}, Lever{n, c.turnB, 0.0f}, dvn / c.wN);
-        push = std::max(0.0f, dvn / c.wN);
+        const float j = dvn / c.wN;
+        apply(Lever{n, c.turnA, 0.0f}, Lever{n, c.turnB, 0.0f}, j);
+        push = std::max(0.0f, j);
       }
       const glm::vec3 v = relative();
       const glm::vec3 vt = v - glm::dot(n, v) * n;

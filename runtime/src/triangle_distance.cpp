@@ -161,8 +161,7 @@ uint32_t TriangleMeshDistance::collapse(uint32_t node) {
       for (size_t k = 0; k < kids.size(); ++k) {
         const Bvh::Node& c = nodes[kids[k]];
         if (c.leaf()) continue;
-        const glm::vec3 e = c.box.max - c.box.min;
-        const float area = e.x * e.y + e.y * e.z + e.z * e.x;
+        const float area = c.box.surfaceArea();
         if (area > largest) largest = area, pick = int(k);
       }
       if (pick < 0) break;
@@ -203,7 +202,8 @@ TriangleHit TriangleMeshDistance::nearest(const glm::vec3& p, uint32_t hint) con
   TriangleHit hit;
   // A non-finite point has no nearest triangle (and would make inf - inf of the empty slots'
   // boxes below, an invalid operation that the tests trap).
-  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return hit;
+  if (wide_.empty() || !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+    return hit;  // No faces, or a non-finite point.
   uint32_t best = UINT32_MAX;
   auto triangleDistance = [&](uint32_t t) {
     const size_t s = 3 * size_t(t);
@@ -218,9 +218,10 @@ TriangleHit TriangleMeshDistance::nearest(const glm::vec3& p, uint32_t hint) con
   // traversal order does not depend on the bound, so the first triangle met at the minimum (the
   // answer without a hint) still wins; the bound only prunes boxes that could not hold it.
   // Nothing found (rounding): the hint.
-  float limit = std::numeric_limits<float>::infinity();
   const bool hinted = hint < triangleCount();
-  if (hinted) limit = triangleDistance(hint) * (1.0f + 1e-5f) + 1e-30f;
+  const float hintDistance = hinted ? triangleDistance(hint) : 0.0f;
+  const float limit =
+      hinted ? hintDistance * (1.0f + 1e-5f) + 1e-30f : std::numeric_limits<float>::infinity();
   // Ordered depth-first over the wide tree: a node's four boxes are measured at once (signed
   // squared distances, detail::signedDistanceSquaredBox's arithmetic lane by lane), the nearest
   // child below the bound is entered and the others are stacked nearest on top, each dropped on
@@ -240,7 +241,7 @@ TriangleHit TriangleMeshDistance::nearest(const glm::vec3& p, uint32_t hint) con
   Entry cur{0, 0, -std::numeric_limits<float>::infinity()};
   const std::vector<uint32_t>& items = bvh_.items();
   const std::vector<Aabb>& itemBoxes = bvh_.itemBoxes();
-  while (!wide_.empty()) {
+  for (;;) {
     if (cur.bound < bestSq) {
       if (cur.count != 0) {
         for (uint32_t k = cur.first, end = cur.first + cur.count; k < end; ++k) {
@@ -301,9 +302,9 @@ TriangleHit TriangleMeshDistance::nearest(const glm::vec3& p, uint32_t hint) con
     cur = stack[--top];
   }
   if (best == UINT32_MAX) {
-    if (!hinted) return hit;  // No faces.
+    if (!hinted) return hit;  // Every distance overflowed (a point far beyond float range).
     best = hint;
-    d = triangleDistance(hint);
+    d = hintDistance;
   }
   const size_t s = 3 * size_t(best);
   hit.point = closestPointOnTriangle(p, corners_[s], corners_[s + 1], corners_[s + 2]);
