@@ -143,10 +143,10 @@ Checked check(const TriangleMesh& mesh, const detail::Target& target, const deta
 // model as given and each stage's result on the check measure (a stage can lower the sampled
 // error that it optimises and still raise the densely measured one: a fit that overfits the
 // boundary samples, a move kept on a lucky draw). The targets are copies: the worst dense
-// samples join them.
+// samples join them. Without @p search, the final fits alone.
 Checked polish(const TriangleMesh& mesh, detail::Target target, detail::Target coarse,
                detail::Model m, const OptimizeSettings& settings, Clock::time_point t0,
-               size_t* moves) {
+               size_t* moves, bool search = true) {
   Checked best = check(mesh, target, m, settings);
   size_t stageMoves = 0;
   auto consider = [&](const detail::Model& model) {
@@ -162,9 +162,9 @@ Checked polish(const TriangleMesh& mesh, detail::Target target, detail::Target c
   detail::TopologyOptions to;
   if (settings.timeBudgetMs > 0.0)
     to.timeBudgetMs = std::max(1.0, settings.timeBudgetMs * 0.85 - msSince(t0));
-  stageMoves = *moves = size_t(detail::refineTopology(coarse, m, to));
+  stageMoves = *moves = search ? size_t(detail::refineTopology(coarse, m, to)) : 0;
   trace("topology search", t0, &target, &m, &mesh);
-  consider(m);
+  if (search) consider(m);
   const detail::Model searched = m;
   // The final fits see more of the boundary than the search's steps (1.6x): their sampled
   // max is what they minimise, and a bulge between samples is what the check then finds (Foot
@@ -210,8 +210,11 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
     // passes the check is the fallback; below it, two counts at most are polished (topology
     // search and final fits, as in the forward mode, which take a collapsed model to 0.5-0.95
     // of its error): first the smallest within kPolishReach of the bound, then, if that fails,
-    // the smallest whose error the first polish's ratio would take under the bound. A count of
-    // polishes, not a clock, so the result does not depend on the machine.
+    // the smallest whose error the first polish's ratio would take under the bound. When none
+    // would, the bound looks out of reach and that second polish is a best effort: the count of
+    // lowest error, final fits only (its topology search took the camel under 1.5% past 10 s, for
+    // a result that missed the bound all the same). A count of polishes, not a clock, so the
+    // result does not depend on the machine.
     constexpr double kCollapseReach = 2.0, kPolishReach = 1.3;
     const double bound = settings.maxHausdorffPercent;
     BuildSettings fine = b;
@@ -259,9 +262,10 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
       if (pass) break;
     }
     // Polishes the smallest count above @p above whose collapsed model is within @p reach of
-    // the bound, or failing that the one of lowest error, below the fewest spheres that passed;
-    // returns polished / collapsed error, 0 when it passed or nothing was left to try.
-    auto polishWithin = [&](double reach, size_t above) {
+    // the bound, or failing that the one of lowest error (without the topology search when
+    // @p last), below the fewest spheres that passed; returns polished / collapsed error, 0 when
+    // it passed or nothing was left to try.
+    auto polishWithin = [&](double reach, size_t above, bool last) {
       size_t pick = SIZE_MAX, lowest = SIZE_MAX;
       for (size_t k = snapshots.size(); k-- > 0;) {
         const size_t count = snapshots[k].model.spheres.size();
@@ -270,10 +274,12 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
         if (lowest == SIZE_MAX || snapshots[k].error < snapshots[lowest].error) lowest = k;
         if (pick == SIZE_MAX && snapshots[k].error * diagonalPercent <= reach * bound) pick = k;
       }
-      if (pick == SIZE_MAX) pick = lowest;
+      const bool hopeful = pick != SIZE_MAX;
+      if (!hopeful) pick = lowest;
       if (pick == SIZE_MAX) return std::pair<double, size_t>(0.0, 0);
       size_t moves = 0;
-      Checked c = polish(mesh, target, coarse, snapshots[pick].model, settings, t0, &moves);
+      Checked c = polish(mesh, target, coarse, snapshots[pick].model, settings, t0, &moves,
+                         !last || hopeful);
       const bool pass = passes(c.q);
       const size_t count = snapshots[pick].model.spheres.size();
       const double collapsed = snapshots[pick].error * diagonalPercent;
@@ -284,8 +290,8 @@ OptimizeResult buildOptimized(const TriangleMesh& mesh, const BuildSettings& bui
       offer(std::move(c));
       return std::pair<double, size_t>(pass ? 0.0 : ratio, count);
     };
-    const auto [ratio, failedAt] = polishWithin(kPolishReach, 0);
-    if (ratio > 0.0) polishWithin(0.9 / ratio, failedAt);
+    const auto [ratio, failedAt] = polishWithin(kPolishReach, 0, false);
+    if (ratio > 0.0) polishWithin(0.9 / ratio, failedAt, true);
     rep.boundMet = met;
     rep.connectivityMoves = chosen.moves;
     rep.collapses = rep.startSpheres - chosen.mesh.spheres.size();
