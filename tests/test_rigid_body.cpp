@@ -1,5 +1,6 @@
 // Rigid bodies with sphere-mesh shapes in a PhysicsWorld: resting on the ground and on static
-// sphere-mesh scenery, bounce, friction (sliding, and a star's spin braked on the ground), stacking
+// sphere-mesh scenery, bounce, friction (sliding, and a star's spin braked on the ground), rolling
+// (free, and held or slowed by rolling resistance), stacking
 // that settles and sleeps, kinematic pushing, deforming (animated) colliders that lift and push
 // bodies (thin ones too, which must not sink into them), nearly parallel capsules at the edge of
 // the contact margin, tunnelling at speed, bad input, and a soak with bounded energy.
@@ -163,6 +164,79 @@ TEST(RigidBody, FrictionStopsASlidingSlabAtTheCoulombDistance) {
   sm::RigidBodyId c = slippery.createBody(d);
   for (int i = 0; i < 60; ++i) slippery.step();
   EXPECT_NEAR(slippery.body(c).linearVelocity.x, 3.0f, 0.05f);
+}
+
+// A solid ball (R 0.1 m) rolling, its moment of inertia 2/5 m R^2 taken from the solid. Oracles:
+// without rolling resistance it rolls down a slope at a = 5/7 g sin(theta) (no slip, no loss);
+// with a lever arm b it holds on a slope while tan(theta) <= b / R, rolls down a steeper one at
+// 5/7 g (sin(theta) - b / R cos(theta)), and on flat ground stops from v0 after v0^2 / (2 a),
+// a = 5/7 g b / R (the resisting torque b N about the contact).
+sm::RigidBodyId rollingBall(sm::PhysicsWorld& w, float arm, glm::vec3 velocity = {}) {
+  sm::RigidBodyDef d;
+  d.shape = sphere(0.1f);
+  d.position = {0, 0.1f, 0};
+  d.linearVelocity = velocity;
+  d.angularVelocity = glm::vec3(0, 0, -velocity.x / 0.1f);  // rolling, not sliding
+  d.angularDamping = 0.0f;
+  d.allowSleep = false;
+  d.rollingResistance = arm;
+  return w.createBody(d);
+}
+
+TEST(RigidBody, BallRollsDownASlopeAtFiveSeventhsOfGSine) {
+  for (float degrees : {5.0f, 15.0f}) {
+    sm::PhysicsWorld w(slope(degrees));
+    const sm::RigidBodyId id = rollingBall(w, 0.0f);
+    for (int i = 0; i < 60; ++i) w.step();
+    const float expected = 0.5f * 5.0f / 7.0f * 9.81f * std::sin(glm::radians(degrees));  // 1 s
+    EXPECT_NEAR(-w.body(id).position.x, expected, 0.02f * expected) << degrees << " degrees";
+  }
+}
+
+// The holding degenerate case: 2.5 degrees is 13% under the 2.86-degree limit of a 5 mm arm on a
+// 0.1 m ball. Applied at the velocity level, the resistance let the ball creep there at 1.8 mm/s
+// (the turn that static friction makes of each substep's slip stayed); the two steeper slopes
+// fail without the resistance (the ball rolls at 5/7 g sin).
+TEST(RigidBody, RollingResistanceHoldsABallBelowItsAngleAndSlowsItAbove) {
+  const float arm = 0.005f;
+  {
+    sm::PhysicsWorld w(slope(2.5f));
+    const sm::RigidBodyId id = rollingBall(w, arm);
+    for (int i = 0; i < 180; ++i) w.step();
+    EXPECT_LT(std::abs(w.body(id).position.x), 1e-4f);
+  }
+  for (float degrees : {4.0f, 8.0f}) {
+    const float th = glm::radians(degrees);
+    sm::PhysicsWorld w(slope(degrees));
+    const sm::RigidBodyId id = rollingBall(w, arm);
+    for (int i = 0; i < 120; ++i) w.step();
+    const float a = 5.0f / 7.0f * 9.81f * (std::sin(th) - arm / 0.1f * std::cos(th));
+    const float expected = 0.5f * a * 4.0f;  // 2 s
+    EXPECT_NEAR(-w.body(id).position.x, expected, 0.03f * expected) << degrees << " degrees";
+  }
+}
+
+// From 1 m/s on the ground (the arm all the body's, or split with the ground's: the arms add) and
+// on a static slab (body against body), to rest within 3% of the torque's distance.
+TEST(RigidBody, RollingResistanceStopsABallWhereItsTorqueSays) {
+  const float arm = 0.005f, a = 5.0f / 7.0f * 9.81f * arm / 0.1f, expected = 1.0f / (2.0f * a);
+  for (int scene = 0; scene < 3; ++scene) {
+    sm::PhysicsSettings s;
+    s.groundPlane = scene != 2;
+    if (scene == 1) s.groundRollingResistance = 0.003f;
+    sm::PhysicsWorld w(s);
+    if (scene == 2) {
+      sm::RigidBodyDef floor;
+      floor.type = sm::RigidBodyType::Static;
+      floor.shape = slab(6.0f, 1.0f, 0.05f);
+      floor.position = {2.5f, -0.05f, 0};
+      w.createBody(floor);
+    }
+    const sm::RigidBodyId id = rollingBall(w, scene == 1 ? arm - 0.003f : arm, {1, 0, 0});
+    for (int i = 0; i < 240; ++i) w.step();  // 4 s; it stops after 2.85 s
+    EXPECT_NEAR(w.body(id).position.x, expected, 0.03f * expected) << "scene " << scene;
+    EXPECT_LT(glm::length(w.body(id).linearVelocity), 1e-3f) << "scene " << scene;
+  }
 }
 
 // Hub and five spokes, alternately 6 cm up and down: the pile benchmark's star of round cones.
@@ -757,11 +831,26 @@ TEST(RigidBody, BadDefinitionsAreRejected) {
   d.restitution = 2.0f;
   EXPECT_THROW(w.createBody(d), sm::Error);
   d.restitution = 0.0f;
+  d.rollingResistance = -0.001f;
+  EXPECT_THROW(w.createBody(d), sm::Error);
+  d.rollingResistance = NAN;
+  EXPECT_THROW(w.createBody(d), sm::Error);
+  d.rollingResistance = 0.0f;
   d.shape = sphere(0.0f);  // a point: zero volume, zero mass
   EXPECT_THROW(w.createBody(d), sm::Error);
   d.type = sm::RigidBodyType::Static;  // static bodies need no mass
   EXPECT_NO_THROW(w.createBody(d));
   EXPECT_THROW(sm::Shape(sm::SphereMesh{}), sm::Error);  // an empty sphere-mesh
+  sm::DeformingColliderDef c;
+  const sm::SphereMesh still = slab(1.0f, 1.0f, 0.05f)->mesh();
+  c.animation = std::make_shared<const sm::DeformingShape>(
+      still, std::vector<sm::SphereKeyframe>{{0.0f, still.spheres}}, false);
+  c.rollingResistance = -0.001f;
+  EXPECT_THROW(w.createDeformingCollider(c), sm::Error);
+  c.rollingResistance = NAN;
+  EXPECT_THROW(w.createDeformingCollider(c), sm::Error);
+  c.rollingResistance = 0.001f;
+  EXPECT_NO_THROW(w.createDeformingCollider(c));
 }
 
 TEST(RigidBody, BadTimeStepsAreRejectedOrCapped) {
@@ -781,6 +870,11 @@ TEST(RigidBody, BadTimeStepsAreRejectedOrCapped) {
   for (float bad : {0.0f, -1.0f, NAN, -INFINITY}) {
     s = {};
     s.maxDepenetrationSpeed = bad;
+    EXPECT_THROW(sm::PhysicsWorld{s}, sm::Error);
+  }
+  for (float bad : {-0.001f, NAN, INFINITY}) {
+    s = {};
+    s.groundRollingResistance = bad;
     EXPECT_THROW(sm::PhysicsWorld{s}, sm::Error);
   }
   s = {};

@@ -364,6 +364,7 @@ struct PhysicsWorld::RigidContact {
   // distance from b's centre of mass to the sample centre then (see ContactGroup).
   float gap = 0.0f, reach = 0.0f;
   float staticFriction = 0.0f, dynamicFriction = 0.0f, restitution = 0.0f;
+  float rollingResistance = 0.0f;  // summed lever arms of both sides, m
   // Substep state of the last position solve.
   glm::vec3 n{0.0f}, rA{0.0f}, rB{0.0f};
   // The normal's levers at rA and rB (Lever::turn of each body) and their summed w, from its
@@ -378,6 +379,11 @@ struct PhysicsWorld::RigidContact {
   glm::vec3 refXA{0.0f}, refXB{0.0f};
   glm::quat refQA{1.0f, 0.0f, 0.0f, 0.0f}, refQB{1.0f, 0.0f, 0.0f, 0.0f};
   float refTime = 0.0f;
+  // Rolling resistance's reference (holdRolling): the bodies' orientations at the start of the
+  // substep of the contact's first correction in this step, moved to the pose then whenever the
+  // turn since exceeds what the resistance holds (rolling).
+  glm::quat rollQA{1.0f, 0.0f, 0.0f, 0.0f}, rollQB{1.0f, 0.0f, 0.0f, 0.0f};
+  bool rollReferenced = false;
   float lambda = 0.0f, vnBefore = 0.0f;
   // The overlap found at detection (0 against a deforming collider, whose own motion makes it):
   // the position solve takes it out no faster than maxDepenetrationSpeed.
@@ -497,6 +503,8 @@ PhysicsWorld::PhysicsWorld(const PhysicsSettings& settings)
     throw Error("world: ground friction must be finite and >= 0");
   if (!(s.groundRestitution >= 0.0f && s.groundRestitution <= 1.0f))
     throw Error("world: groundRestitution must be in [0, 1]");
+  if (!nonNeg(s.groundRollingResistance))
+    throw Error("world: groundRollingResistance must be finite and >= 0");
   if (!nonNeg(s.contactMargin)) throw Error("world: contactMargin must be finite and >= 0");
   if (!nonNeg(s.maxSeparationSpeed))
     throw Error("world: maxSeparationSpeed must be finite and >= 0");
@@ -540,11 +548,14 @@ ColliderId PhysicsWorld::createDeformingCollider(const DeformingColliderDef& def
   if (!(def.staticFriction >= 0.0f) || !(def.dynamicFriction >= 0.0f) ||
       !std::isfinite(def.staticFriction) || !std::isfinite(def.dynamicFriction))
     throw Error("deforming collider: friction must be finite and >= 0");
+  if (!std::isfinite(def.rollingResistance) || def.rollingResistance < 0.0f)
+    throw Error("deforming collider: rollingResistance must be finite and >= 0");
   DeformingCollider c;
   c.animation = def.animation;
   c.timeOffset = def.timeOffset;
   c.staticFriction = def.staticFriction;
   c.dynamicFriction = def.dynamicFriction;
+  c.rollingResistance = def.rollingResistance;
   SphereMesh mesh = def.animation->meshAt(time() + def.timeOffset);
   c.spheres = mesh.spheres;
   c.shape = std::make_shared<const Shape>(mesh, kColliderShape);
@@ -637,7 +648,8 @@ void PhysicsWorld::detectBodyContacts(float dt) {
   carried_.clear();
   for (const RigidContact& c : bodyContacts_)
     if (c.referenced && c.touched && c.collider == kGround)
-      carried_.push_back({c.a, c.b, c.feature, c.normal, c.refXA, c.refXB, c.refQA, c.refQB});
+      carried_.push_back({c.a, c.b, c.feature, c.normal, c.refXA, c.refXB, c.refQA, c.refQB,
+                          c.rollQA, c.rollQB, c.rollReferenced});
   std::sort(carried_.begin(), carried_.end(),
             [](const CarriedReference& x, const CarriedReference& y) {
               return std::tie(x.a, x.b, x.feature) < std::tie(y.a, y.b, y.feature);
@@ -899,6 +911,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
     c.staticFriction = combineFriction(a.staticFriction, b.staticFriction);
     c.dynamicFriction = combineFriction(a.dynamicFriction, b.dynamicFriction);
     c.restitution = std::max(a.restitution, b.restitution);
+    c.rollingResistance = a.rollingResistance + b.rollingResistance;
     // Samples whose primitives can reach nothing of b are skipped (see samplePrimitives).
     const bool masked = !a.samplePrimitives.empty() && reachableA != ~0u;
     const uint32_t sampleCount = cornersOnly ? a.cornerCount : uint32_t(a.samples.size());
@@ -1075,6 +1088,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       c.staticFriction = combineFriction(b.staticFriction, dc.staticFriction);
       c.dynamicFriction = combineFriction(b.dynamicFriction, dc.dynamicFriction);
       c.restitution = b.restitution;
+      c.rollingResistance = b.rollingResistance + dc.rollingResistance;
       const size_t first = bodyContacts_.size();
       for (const Sphere& s : b.samples) {
         glm::vec3 p = b.toWorld(s.center);
@@ -1128,6 +1142,7 @@ void PhysicsWorld::detectBodyContacts(float dt) {
       c.staticFriction = combineFriction(b.staticFriction, settings_.groundStaticFriction);
       c.dynamicFriction = combineFriction(b.dynamicFriction, settings_.groundDynamicFriction);
       c.restitution = std::max(b.restitution, settings_.groundRestitution);
+      c.rollingResistance = b.rollingResistance + settings_.groundRollingResistance;
       const size_t first = bodyContacts_.size();
       float minGap = INFINITY;
       for (uint32_t k = 0; k < b.cornerCount; ++k) {
@@ -1349,6 +1364,14 @@ void PhysicsWorld::carryFrictionReferences() {
       c.refXB = o->refXB;
       c.refQB = o->refQB;
       c.referenced = true;
+      // Rolling resistance's reference likewise (a body held on a slope crept about 0.5 mm/s
+      // with it taken anew each step: the hold's residual of each step stayed).
+      if (o->rolled && turnSince(bodies_[g.a].orientation, o->rollQA) < kMaxTurn &&
+          (g.b == kGround || turnSince(bodies_[g.b].orientation, o->rollQB) < kMaxTurn)) {
+        c.rollQA = o->rollQA;
+        c.rollQB = o->rollQB;
+        c.rollReferenced = true;
+      }
     }
   }
 }
@@ -1468,7 +1491,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
         const float tNow = tB + (b ? b->sweptAngle - turnB0 : 0.0f);
         const float closure = mNow + (c.reach + mNow) * tNow + 1e-4f;
         if (closure < c.gap) {
-          c.referenced = false;
+          c.referenced = c.rollReferenced = false;
           c.gap -= closure;
           c.reach += mNow;
           lowest = std::min(lowest, c.gap);
@@ -1482,7 +1505,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       lowest = std::min(lowest, c.gap);
       reachMax = std::max(reachMax, c.reach);
       if (!(d > 0.0f)) {
-        c.referenced = false;
+        c.referenced = c.rollReferenced = false;
         continue;
       }
       // What is left of the overlap found at detection by the end of this substep, released at
@@ -1527,6 +1550,42 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       c.touched = true;
       g.solved = true;
     }
+    // Rolling resistance, before the contact's static friction: the bodies' relative turn about
+    // axes in the contact plane since its reference (RigidContact::rollQA) is undone, as far as the
+    // lever arm times the contact's normal multiplier allows (a torque of arm x normal force over
+    // the substep; h squared in both multipliers). Static friction then brings the contact point
+    // back, so a body held by both returns to the reference pose: a ball of radius R stays put
+    // on a slope below atan(arm / R), and rolling is slowed by the full torque (5/7 g arm / R for
+    // a solid ball on flat ground). Done in the velocity solve instead, the turn that static
+    // friction makes of each substep's slip was left, and a ball on a 2-degree slope held by a
+    // 5 mm arm crept at 1.4 mm/s. The ground and deforming colliders do not turn.
+    auto holdRolling = [&](RigidContact& c, const glm::mat3& iA, const glm::mat3& iB) {
+      if (!c.rollReferenced) {
+        c.rollQA = a.previousOrientation;
+        if (b) c.rollQB = b->previousOrientation;
+        c.rollReferenced = true;
+      }
+      glm::quat turn = a.orientation * glm::conjugate(c.rollQA);
+      if (b) turn = turn * glm::conjugate(b->orientation * glm::conjugate(c.rollQB));
+      // Small-angle rotation vector of the turn (either sign of the quaternion).
+      const glm::vec3 theta = (turn.w < 0.0f ? -2.0f : 2.0f) * glm::vec3(turn.x, turn.y, turn.z);
+      const glm::vec3 tt = theta - glm::dot(theta, c.n) * c.n;
+      const float len = glm::length(tt);
+      if (!(len > 1e-9f)) return;
+      const glm::vec3 u = tt / len;
+      const glm::vec3 turnA = iA * u, turnB = iB * u;
+      const float k = glm::dot(u, turnA) + glm::dot(u, turnB);
+      if (!(k > 0.0f)) return;
+      const float hold = c.rollingResistance * c.lambda, l = std::min(len / k, hold);
+      if (a.movable()) moveAndTurn(a, glm::vec3(0.0f), -l * turnA);
+      if (b && b->movable()) moveAndTurn(*b, glm::vec3(0.0f), l * turnB);
+      if (len / k > hold) {
+        // Rolling: the pose now is the reference from here on, so that a body that stops is
+        // held where it stops, not turned back to where it started rolling.
+        c.rollQA = a.orientation;
+        if (b) c.rollQB = b->orientation;
+      }
+    };
     for (uint32_t ci = g.first; ci < g.end; ++ci) {
       RigidContact& c = bodyContacts_[ci];
       if (!(c.lambda > 0.0f)) continue;
@@ -1544,6 +1603,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       // body still moving after 5 s in 76 of 120 drops, 16 now). The body point at rA now (R localA
       // = rA, so no turn is needed) against where that body point was at the reference (a deforming
       // surface moved v_surface times the time since).
+      if (c.rollingResistance > 0.0f) holdRolling(c, iA, iB);
       const glm::vec3 rA = c.rA, rB = c.rB;
       const glm::vec3 localA = glm::conjugate(a.orientation) * rA;
       const glm::vec3 movedA = (a.position + rA) - (c.refXA + c.refQA * localA);

@@ -100,6 +100,9 @@ RigidBody makeRigidBody(const RigidBodyDef& def) {
     throw Error("body: friction must be finite and >= 0");
   if (!(def.restitution >= 0.0f && def.restitution <= 1.0f))
     throw Error("body: restitution must be in [0, 1]");
+  // Finite first: an ordered comparison of NaN raises FE_INVALID.
+  if (!std::isfinite(def.rollingResistance) || def.rollingResistance < 0.0f)
+    throw Error("body: rollingResistance must be finite and >= 0");
   if (!(def.linearDamping >= 0.0f) || !(def.angularDamping >= 0.0f) ||
       !std::isfinite(def.linearDamping) || !std::isfinite(def.angularDamping))
     throw Error("body: damping must be finite and >= 0");
@@ -113,6 +116,7 @@ RigidBody makeRigidBody(const RigidBodyDef& def) {
   b.staticFriction = def.staticFriction;
   b.dynamicFriction = def.dynamicFriction;
   b.restitution = def.restitution;
+  b.rollingResistance = def.rollingResistance;
   b.linearDamping = def.linearDamping;
   b.angularDamping = def.angularDamping;
   b.allowSleep = def.allowSleep;

@@ -21,7 +21,11 @@
 /// rolling slip), so the slip a step leaves is undone in the next, and a pile comes to rest and
 /// sleeps. Its cone is the group's (the contacts stick while what they need adds up to mu_s
 /// times the group's normal correction). Dynamic friction, in the velocity solve, is capped at
-/// mu_d times the contact's normal impulse of both solves. An overlap that a
+/// mu_d times the contact's normal impulse of both solves. Rolling resistance (a lever arm,
+/// RigidBodyDef::rollingResistance) undoes the bodies' relative turn about axes in the contact
+/// plane in the position solve, as far as arm times the normal correction allows, from its own
+/// reference, carried likewise: a body holds on a slope below atan(arm / R) and rolls slower above
+/// it by the torque arm x normal force. An overlap that a
 /// step starts with (bodies created into each other or the ground) is taken out at no more than
 /// maxDepenetrationSpeed over the substeps, not at once: corrected at a corner in one substep it
 /// turned bodies about that corner and threw them. The speculative margin of a pair is the larger
@@ -82,7 +86,8 @@ struct PhysicsSettings {
   float groundStaticFriction = 0.6f;         ///< Coefficient, combined with the body's.
   float groundDynamicFriction = 0.4f;        ///< Coefficient, combined with the body's.
   float groundRestitution = 0.0f;            ///< Combined with the body's (the larger wins).
-  float contactMargin = 0.01f;               ///< Extra speculative detection distance, m, >= 0.
+  float groundRollingResistance = 0.0f;  ///< Lever arm, m, added to the body's (see RigidBodyDef).
+  float contactMargin = 0.01f;           ///< Extra speculative detection distance, m, >= 0.
   /// Speed, m/s, >= 0, that a body and what it touched in a substep (a body, the ground, a
   /// collider) may separate at after it without being slowed; faster, as from pushing an overlap
   /// apart, is cut to it (or to the restitution target when that is higher). Below it the
@@ -129,8 +134,9 @@ struct ColliderId {
 struct DeformingColliderDef {
   std::shared_ptr<const DeformingShape> animation;  ///< Required.
   double timeOffset = 0.0;                          ///< Animation time at world time 0, s.
-  float staticFriction = 0.6f;   ///< Coefficient, combined with the cloth's or the body's.
-  float dynamicFriction = 0.4f;  ///< Coefficient, combined with the cloth's or the body's.
+  float staticFriction = 0.6f;     ///< Coefficient, combined with the cloth's or the body's.
+  float dynamicFriction = 0.4f;    ///< Coefficient, combined with the cloth's or the body's.
+  float rollingResistance = 0.0f;  ///< Lever arm, m, added to a body's (see RigidBodyDef).
 };
 
 /// A deforming collider owned by a PhysicsWorld.
@@ -144,6 +150,7 @@ struct DeformingCollider {
   float maxSurfaceSpeed = 0.0f;                     ///< Bound on every surface point's speed, m/s.
   float staticFriction = 0.6f;                      ///< From the definition.
   float dynamicFriction = 0.4f;                     ///< From the definition.
+  float rollingResistance = 0.0f;                   ///< From the definition, m.
 
   /// Velocity of the surface point @p point (normal @p normal) of primitive @p primitive of
   /// shape: the corner spheres' velocities blended by the weights of @p point projected onto the
@@ -251,6 +258,8 @@ class PhysicsWorld {
     uint32_t a = 0, b = 0, feature = 0;
     glm::vec3 normal{0.0f}, refXA{0.0f}, refXB{0.0f};
     glm::quat refQA{1.0f, 0.0f, 0.0f, 0.0f}, refQB{1.0f, 0.0f, 0.0f, 0.0f};
+    glm::quat rollQA{1.0f, 0.0f, 0.0f, 0.0f}, rollQB{1.0f, 0.0f, 0.0f, 0.0f};
+    bool rolled = false;  // rollQA and rollQB hold rolling resistance's reference
   };
   std::vector<CarriedReference> carried_;  // sorted by (a, b, feature)
   std::vector<ContactGroup> contactGroups_;

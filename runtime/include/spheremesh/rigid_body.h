@@ -42,9 +42,13 @@ struct RigidBodyDef {
   float staticFriction = 0.6f;                    ///< Coulomb static coefficient, >= 0.
   float dynamicFriction = 0.4f;                   ///< Coulomb kinetic coefficient, >= 0.
   float restitution = 0.0f;                       ///< Normal bounce in [0, 1].
-  float linearDamping = 0.0f;                     ///< 1/s.
-  float angularDamping = 0.05f;                   ///< 1/s.
-  bool allowSleep = true;                         ///< May fall asleep when at rest.
+  /// Rolling resistance as a lever arm, m, >= 0: a contact resists the bodies' relative turn
+  /// about axes in its plane with a torque of at most the summed arms of both sides times its
+  /// normal force (0: rolls freely).
+  float rollingResistance = 0.0f;
+  float linearDamping = 0.0f;    ///< 1/s.
+  float angularDamping = 0.05f;  ///< 1/s.
+  bool allowSleep = true;        ///< May fall asleep when at rest.
   /// Collision sample spacing as a fraction of each element's smallest corner radius: 0.5
   /// leaves valleys of at most 3% of that radius between neighbouring samples.
   float sampleSpacing = 0.5f;
@@ -72,6 +76,7 @@ struct RigidBody {
   float staticFriction = 0.6f;          ///< From the definition.
   float dynamicFriction = 0.4f;         ///< From the definition.
   float restitution = 0.0f;             ///< From the definition.
+  float rollingResistance = 0.0f;       ///< From the definition, m.
   float linearDamping = 0.0f;           ///< 1/s.
   float angularDamping = 0.0f;          ///< 1/s.
   bool allowSleep = true;               ///< From the definition.
