@@ -44,9 +44,9 @@ TEST(Determinism, RigidSceneHashIsPinned) {
   uint64_t a = run(sm::demo::Scene::Rigid, 120), b = run(sm::demo::Scene::Rigid, 120);
   std::printf("rigid hash %016llx\n", (unsigned long long)a);
   EXPECT_EQ(a, b);
-  // Re-pinned: static friction's references carried across steps, dynamic friction capped with
-  // the velocity solve's normal push.
-  EXPECT_EQ(a, 0x30fae396b2552544ull);
+  // Re-pinned: a body's velocity from its summed moves in the substep instead of the change of
+  // its position (which lost a small move's digits far from the origin).
+  EXPECT_EQ(a, 0x55f8f49de22a4ea9ull);
 }
 
 TEST(Determinism, DifferentInputGivesADifferentHash) {

@@ -166,6 +166,32 @@ TEST(RigidBody, FrictionStopsASlidingSlabAtTheCoulombDistance) {
   EXPECT_NEAR(slippery.body(c).linearVelocity.x, 3.0f, 0.05f);
 }
 
+// The degenerate case of a body far from the origin: 1 km out a float position steps by 6e-5 m,
+// and a velocity taken as the change of position over a 1/600 s substep steps by 0.037 m/s, more
+// than friction takes off a 1 m/s slide in a substep (0.0065 m/s): the slab never stopped (2.97 m
+// in 3 s and still at 0.98 m/s, against 0.128 m near the origin; 43% too far at 100 m). Oracle:
+// the slide near the origin and Coulomb's v^2 / (2 mu g).
+TEST(RigidBody, BodyFarFromTheOriginMovesAsNearIt) {
+  std::vector<float> slid;
+  for (float x0 : {0.0f, 100.0f, 1000.0f}) {
+    sm::PhysicsWorld w;
+    sm::RigidBodyDef d;
+    d.shape = slab(0.4f, 0.3f, 0.05f);
+    d.position = {x0, 0.05f, 0};
+    d.density = 500.0f;
+    d.allowSleep = false;
+    d.linearVelocity = {1, 0, 0};
+    const sm::RigidBodyId id = w.createBody(d);
+    for (int i = 0; i < 180; ++i) w.step();
+    slid.push_back(w.body(id).position.x - x0);
+    EXPECT_LT(std::abs(w.body(id).linearVelocity.x), 0.01f) << "from x = " << x0;
+  }
+  const float coulomb = 1.0f / (2.0f * 0.4f * 9.81f);
+  EXPECT_NEAR(slid[0], coulomb, 0.03f * coulomb);
+  EXPECT_NEAR(slid[1], slid[0], 0.01f * slid[0]);  // 100 m: positions step by 8e-6 m
+  EXPECT_NEAR(slid[2], slid[0], 0.01f * slid[0]);
+}
+
 // A solid ball (R 0.1 m) rolling, its moment of inertia 2/5 m R^2 taken from the solid. Oracles:
 // without rolling resistance it rolls down a slope at a = 5/7 g sin(theta) (no slip, no loss);
 // with a lever arm b it holds on a slope while tan(theta) <= b / R, rolls down a steeper one at

@@ -59,6 +59,7 @@ float norm1(glm::vec3 v) {
 // Moves a movable body by dx and turns it by w (both overloads of applyPositionImpulse()).
 void moveAndTurn(RigidBody& b, glm::vec3 dx, glm::vec3 w) {
   b.position += dx;
+  b.substepMove += dx;
   // normalize(q + (w, 0) q / 2) turns by 2 atan(|w| / 2) <= |w|.
   b.sweptDistance += norm1(dx) + norm1(w) * b.boundingRadius;
   b.sweptAngle += norm1(w);
@@ -1381,6 +1382,7 @@ void PhysicsWorld::integrateBodies(float h) {
   for (RigidBody& b : bodies_) {
     b.previousPosition = b.position;
     b.previousOrientation = b.orientation;
+    b.substepMove = glm::vec3(0.0f);
     if (b.type == RigidBodyType::Static) continue;
     if (b.type == RigidBodyType::Dynamic) {
       if (!b.awake) continue;
@@ -1397,7 +1399,8 @@ void PhysicsWorld::integrateBodies(float h) {
       w *= 1.0f / (1.0f + h * b.angularDamping);
       b.angularVelocity = clampLength(w, settings_.maxAngularSpeed);
     }
-    b.position += h * b.linearVelocity;
+    b.substepMove = h * b.linearVelocity;
+    b.position += b.substepMove;
     glm::vec3 w = b.angularVelocity;
     const float turn = h * glm::length(w);  // once per body: the exact norm is affordable
     b.sweptDistance += h * glm::length(b.linearVelocity) + turn * b.boundingRadius;
@@ -1732,8 +1735,10 @@ void PhysicsWorld::updateBodyVelocities(float h) {
   const float invH = 1.0f / h;
   for (RigidBody& b : bodies_) {
     if (!b.movable()) continue;
-    b.linearVelocity =
-        clampLength((b.position - b.previousPosition) * invH, settings_.maxLinearSpeed);
+    // From the summed moves, not position - previousPosition: 1 km from the origin a float
+    // position steps by 6e-5 m, a velocity so derived by 0.037 m/s at 600 substeps a second,
+    // and a slab sliding from 1 m/s there never stopped (BodyFarFromTheOriginMovesAsNearIt).
+    b.linearVelocity = clampLength(b.substepMove * invH, settings_.maxLinearSpeed);
     glm::quat dq = b.orientation * glm::conjugate(b.previousOrientation);
     glm::vec3 w = 2.0f * invH * glm::vec3(dq.x, dq.y, dq.z);
     b.angularVelocity = clampLength(dq.w >= 0.0f ? w : -w, settings_.maxAngularSpeed);

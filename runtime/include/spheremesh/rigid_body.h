@@ -107,6 +107,10 @@ struct RigidBody {
   /// last detected contacts (lets speculative contacts that cannot have closed be skipped).
   float sweptDistance = 0.0f;
   float sweptAngle = 0.0f;  ///< Solver bookkeeping: a bound on its turn since then, rad.
+  /// Solver bookkeeping: how far the centre moved in this substep, summed from its moves (its
+  /// velocity is this over the substep; position - previousPosition loses a small move's digits
+  /// far from the origin).
+  glm::vec3 substepMove{0.0f};
 
   /// True when contacts and gravity move it now (dynamic and awake).
   bool movable() const { return inverseMass > 0.0f && awake; }
