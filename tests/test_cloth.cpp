@@ -1,6 +1,6 @@
 // Cloth: constraint construction, hanging with pins, draping over a static sphere-mesh with the
 // exact distance, friction, coupling with a light dynamic body, animated (deforming) colliders
-// with the contact velocity, bad input, and a soak with bounded energy.
+// with the contact velocity, far from the origin, bad input, and a soak with bounded energy.
 
 #include <algorithm>
 #include <cmath>
@@ -133,6 +133,38 @@ TEST(Cloth, FrictionHoldsOrLetsGoOnTheGround) {
   float free = slide(0.0f), held = slide(0.8f);
   EXPECT_GT(free, 1.5f);  // damping 0.2/s only
   EXPECT_LT(held, 0.5f);  // Coulomb: about v^2 / (2 mu g) = 0.25 m
+}
+
+// The degenerate case of a cloth far from the origin: 1 km out a float position steps by 6e-5 m,
+// and velocities taken as the change of world positions over a 1/600 s substep stepped by 0.037
+// m/s; a cloth sliding from 1 m/s on the ground went 2.4 m and moved on at 0.8 m/s, against 0.15 m
+// near the origin. Oracle: the same scenes near the origin, on the ground (a fixed plane), over a
+// static ball (a fixed plane per particle) and over a kinematic one (a moving body's contact).
+TEST(Cloth, FarFromTheOriginMovesAsNearIt) {
+  auto run = [](float x0, int scene) {
+    sm::PhysicsWorld w;
+    if (scene > 0) {
+      sm::RigidBodyDef ball;
+      ball.type = scene == 1 ? sm::RigidBodyType::Static : sm::RigidBodyType::Kinematic;
+      ball.shape = sphere({0, 0, 0}, 0.4f);
+      ball.position = {x0, 0.5f, 0};
+      w.createBody(ball);
+    }
+    sm::ClothDef d = scene == 0 ? square(0.5f, 8, 0.01f) : square(1.5f, 16, 1.1f);
+    for (glm::vec3& p : d.positions) p.x += x0;
+    const sm::ClothId id = w.createCloth(d);
+    if (scene == 0)
+      for (glm::vec3& v : w.cloth(id).particles.velocity) v = {1, 0, 0};
+    for (int i = 0; i < 60; ++i) w.step();
+    return centroid(w.cloth(id)) - glm::vec3(x0, 0, 0);
+  };
+  // After 1 s. The slide agrees within 0.1 mm (it was 848 mm off); a draped cloth's folds
+  // amplify the start's rounding (its particles are placed to 6e-5 m out there): 1.1-1.3 mm now,
+  // 15-27 mm before, and 0.1-0.2 mm between 0 and 10 m.
+  for (int scene = 0; scene < 3; ++scene) {
+    const glm::vec3 near = run(0.0f, scene), far = run(1000.0f, scene);
+    EXPECT_LT(glm::length(far - near), scene == 0 ? 1e-3f : 3e-3f) << "scene " << scene;
+  }
 }
 
 TEST(Cloth, PushesALightDynamicBodyBack) {

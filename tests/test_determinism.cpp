@@ -29,7 +29,8 @@ TEST(Determinism, ClothSceneHashIsPinned) {
   uint64_t a = run(sm::demo::Scene::Cloth, 90), b = run(sm::demo::Scene::Cloth, 90);
   std::printf("cloth hash %016llx\n", (unsigned long long)a);
   EXPECT_EQ(a, b);
-  EXPECT_EQ(a, 0xc7b6c5c3fc301825ull);
+  // Re-pinned: the cloth's solver positions relative to a particle of it (Cloth::scratchOrigin).
+  EXPECT_EQ(a, 0xd5b4468bff988bb4ull);
 }
 
 TEST(Determinism, AnimatedClothSceneHashIsPinned) {
@@ -37,7 +38,7 @@ TEST(Determinism, AnimatedClothSceneHashIsPinned) {
   uint64_t b = run(sm::demo::Scene::AnimatedCloth, 90);
   std::printf("animated cloth hash %016llx\n", (unsigned long long)a);
   EXPECT_EQ(a, b);
-  EXPECT_EQ(a, 0x7869eac07022a322ull);
+  EXPECT_EQ(a, 0xa4ed9a3298ace8ffull);  // re-pinned likewise
 }
 
 TEST(Determinism, RigidSceneHashIsPinned) {

@@ -296,9 +296,12 @@ void Cloth::beginStep() {
   scratchPrevious.resize(n);
   scratchVelocity.resize(n);
   const float* w = particles.inverseMass.data();
+  // A cloth 1 km from the origin slid 2.4 m from 1 m/s where near it friction stopped it in
+  // 0.15 m: its velocities, the substep's position change over h, stepped by 0.037 m/s.
+  const glm::vec3 o = scratchOrigin = n ? particles.position[0] : glm::vec3(0.0f);
   for (size_t i = 0; i < n; ++i) {
-    scratch[i] = glm::vec4(particles.position[i], w[i]);
-    scratchPrevious[i] = glm::vec4(particles.previous[i], w[i]);
+    scratch[i] = glm::vec4(particles.position[i] - o, w[i]);
+    scratchPrevious[i] = glm::vec4(particles.previous[i] - o, w[i]);
     scratchVelocity[i] = glm::vec4(particles.velocity[i], 0.0f);
   }
 }
@@ -349,8 +352,8 @@ void Cloth::velocitySubstep(float h, float maxSpeed) {
 
 void Cloth::endStep() {
   for (size_t i = 0, n = particles.size(); i < n; ++i) {
-    particles.position[i] = glm::vec3(scratch[i]);
-    particles.previous[i] = glm::vec3(scratchPrevious[i]);
+    particles.position[i] = glm::vec3(scratch[i]) + scratchOrigin;
+    particles.previous[i] = glm::vec3(scratchPrevious[i]) + scratchOrigin;
     particles.velocity[i] = glm::vec3(scratchVelocity[i]);
   }
 }
@@ -362,6 +365,7 @@ void Cloth::solveConstraints(float h) {
   const glm::vec3* p = particles.position.data();
   const float* w = particles.inverseMass.data();
   for (size_t i = 0; i < n; ++i) x[i] = glm::vec4(p[i], w[i]);
+  scratchOrigin = glm::vec3(0.0f);
   solveSubstep(h);
   glm::vec3* out = particles.position.data();
   for (size_t i = 0; i < n; ++i) out[i] = glm::vec3(x[i]);

@@ -426,9 +426,10 @@ struct PhysicsWorld::ContactGroup {
   bool deforming = false;  // against a deforming collider: its surface moves, never skipped
 };
 
-// A cloth particle against a fixed plane dot(normal, x) = offset: the ground, or the tangent plane
-// of a static body found at detection (a static body never moves, so its body-frame plane is a
-// world plane for the whole step). Kept apart from ParticleContact: small and branch-free.
+// A cloth particle against a fixed plane dot(normal, x) = offset, x relative to the cloth's
+// Cloth::scratchOrigin: the ground, or the tangent plane of a static body found at detection (a
+// static body never moves, so its body-frame plane is a world plane for the whole step). Kept
+// apart from ParticleContact: small and branch-free.
 struct PhysicsWorld::PlaneContact {
   uint32_t cloth = 0, particle = 0;
   glm::vec3 normal{0.0f};
@@ -604,9 +605,10 @@ void PhysicsWorld::step() {
   stats_ = {};
   updateColliders(dt);
   detectBodyContacts(dt);
-  detectParticleContacts(dt);
-  // Cloths run on their solver state (Cloth::beginStep) through the substeps.
+  // Cloths run on their solver state (Cloth::beginStep) through the substeps; their contacts'
+  // fixed planes are found relative to its origin.
   for (Cloth& c : cloths_) c.beginStep();
+  detectParticleContacts(dt);
   for (int s = 0; s < settings_.substeps; ++s) {
     integrateBodies(h);
     // World inverse inertia once per body for the position and velocity solves, at the
@@ -1270,7 +1272,9 @@ void PhysicsWorld::detectParticleContacts(float dt) {
         if (settings_.groundPlane &&
             glm::dot(settings_.groundNormal, x) - settings_.groundHeight < reach)
           planeContacts_.push_back(
-              {ci, i, settings_.groundNormal, settings_.groundHeight, groundStatic, groundDynamic});
+              {ci, i, settings_.groundNormal,
+               settings_.groundHeight - glm::dot(settings_.groundNormal, cloth.scratchOrigin),
+               groundStatic, groundDynamic});
         ParticleContact c;
         c.cloth = ci;
         c.particle = i;
@@ -1292,7 +1296,8 @@ void PhysicsWorld::detectParticleContacts(float dt) {
           float mud = combineFriction(cloth.dynamicFriction, b.dynamicFriction);
           if (b.type == RigidBodyType::Static) {
             glm::vec3 n = b.orientation * cp.normal;
-            planeContacts_.push_back({ci, i, n, glm::dot(n, b.shapeToWorld(cp.point)), mus, mud});
+            planeContacts_.push_back(
+                {ci, i, n, glm::dot(n, b.shapeToWorld(cp.point) - cloth.scratchOrigin), mus, mud});
             continue;
           }
           c.kind = ParticleContact::Kind::Body;
@@ -1663,7 +1668,7 @@ void PhysicsWorld::solveParticleContacts(float h, float remaining) {
     Cloth& cloth = cloths_[c.cloth];
     glm::vec4& x4 = cloth.scratch[c.particle];
     if (x4.w == 0.0f) continue;
-    glm::vec3 x(x4);
+    glm::vec3 x(x4);  // relative to cloth.scratchOrigin, as the plane's offset
     const glm::vec3 n = c.normal;
     float d = cloth.radius - (glm::dot(x, n) - c.offset);
     if (!(d > 0.0f)) continue;
@@ -1705,7 +1710,8 @@ void PhysicsWorld::solveParticleContacts(float h, float remaining) {
       surface = c.anchor - remaining * c.surfaceVelocity;
       surfaceMoved = h * c.surfaceVelocity;
     }
-    float d = cloth.radius - glm::dot(x - surface, n);
+    // x is relative to cloth.scratchOrigin, so the surface point is taken there too.
+    float d = cloth.radius - glm::dot(x - (surface - cloth.scratchOrigin), n);
     if (!(d > 0.0f)) continue;
     glm::vec3 r = body ? surface - body->position : glm::vec3(0.0f);
     const glm::mat3& iB = body ? inverseInertia_[c.index] : zeroInertia;

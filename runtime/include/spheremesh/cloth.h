@@ -77,10 +77,14 @@ struct Cloth {
   std::array<ConstraintBatches, 3> batches;
   /// Solver state during a step: x, y, z and inverse mass per particle plus the spare (the w
   /// lane lets one 16-byte load fetch everything a constraint needs). Between beginStep() and
-  /// endStep() it, not particles.position, is the current position.
+  /// endStep() it, not particles.position, is the current position, relative to scratchOrigin.
   std::vector<glm::vec4> scratch;
   /// Positions at the start of the substep during a step (w: inverse mass, as in scratch).
   std::vector<glm::vec4> scratchPrevious;
+  /// During a step, scratch and scratchPrevious are relative to this (the first particle's
+  /// position at beginStep()): far from the origin a world float loses the digits of a substep's
+  /// move, and the velocities taken from the moves with them.
+  glm::vec3 scratchOrigin{0.0f};
   /// Velocities during a step (w: 0).
   std::vector<glm::vec4> scratchVelocity;
 
