@@ -193,7 +193,8 @@ TEST(RigidBody, BodyFarFromTheOriginMovesAsNearIt) {
 }
 
 // A solid ball (R 0.1 m) rolling, its moment of inertia 2/5 m R^2 taken from the solid. Oracles:
-// without rolling resistance it rolls down a slope at a = 5/7 g sin(theta) (no slip, no loss);
+// without rolling resistance (the baseline, BallRollsDownASlopeAtFiveSeventhsOfGSine) it rolls
+// down a slope at a = 5/7 g sin(theta) (no slip, no loss);
 // with a lever arm b it holds on a slope while tan(theta) <= b / R, rolls down a steeper one at
 // 5/7 g (sin(theta) - b / R cos(theta)), and on flat ground stops from v0 after v0^2 / (2 a),
 // a = 5/7 g b / R (the resisting torque b N about the contact).
@@ -861,6 +862,8 @@ TEST(RigidBody, BadDefinitionsAreRejected) {
   EXPECT_THROW(w.createBody(d), sm::Error);
   d.rollingResistance = NAN;
   EXPECT_THROW(w.createBody(d), sm::Error);
+  d.rollingResistance = INFINITY;
+  EXPECT_THROW(w.createBody(d), sm::Error);
   d.rollingResistance = 0.0f;
   d.shape = sphere(0.0f);  // a point: zero volume, zero mass
   EXPECT_THROW(w.createBody(d), sm::Error);
@@ -874,6 +877,8 @@ TEST(RigidBody, BadDefinitionsAreRejected) {
   c.rollingResistance = -0.001f;
   EXPECT_THROW(w.createDeformingCollider(c), sm::Error);
   c.rollingResistance = NAN;
+  EXPECT_THROW(w.createDeformingCollider(c), sm::Error);
+  c.rollingResistance = INFINITY;
   EXPECT_THROW(w.createDeformingCollider(c), sm::Error);
   c.rollingResistance = 0.001f;
   EXPECT_NO_THROW(w.createDeformingCollider(c));

@@ -158,13 +158,16 @@ Checked polish(const TriangleMesh& mesh, detail::Target target, detail::Target c
   // those (an active set for the max), and again before each final fit.
   const size_t dense = 10 * settings.meshSamples, keep = settings.meshSamples / 10;
   detail::addWorstPoints(target, m, dense, keep, settings.seed + 7777);
-  detail::addWorstPoints(coarse, m, dense, keep, settings.seed + 7777);
+  if (search) detail::addWorstPoints(coarse, m, dense, keep, settings.seed + 7777);
   detail::TopologyOptions to;
   if (settings.timeBudgetMs > 0.0)
     to.timeBudgetMs = std::max(1.0, settings.timeBudgetMs * 0.85 - msSince(t0));
-  stageMoves = *moves = search ? size_t(detail::refineTopology(coarse, m, to)) : 0;
-  trace("topology search", t0, &target, &m, &mesh);
-  if (search) consider(m);
+  stageMoves = *moves = 0;
+  if (search) {
+    stageMoves = *moves = size_t(detail::refineTopology(coarse, m, to));
+    trace("topology search", t0, &target, &m, &mesh);
+    consider(m);
+  }
   const detail::Model searched = m;
   // The final fits see more of the boundary than the search's steps (1.6x): their sampled
   // max is what they minimise, and a bulge between samples is what the check then finds (Foot

@@ -381,8 +381,9 @@ struct PhysicsWorld::RigidContact {
   glm::quat refQA{1.0f, 0.0f, 0.0f, 0.0f}, refQB{1.0f, 0.0f, 0.0f, 0.0f};
   float refTime = 0.0f;
   // Rolling resistance's reference (holdRolling): the bodies' orientations at the start of the
-  // substep of the contact's first correction in this step, moved to the pose then whenever the
-  // turn since exceeds what the resistance holds (rolling).
+  // substep of the contact's first correction in this step or carried from an earlier one (with
+  // friction's, carryFrictionReferences()), moved to the pose then whenever the turn since
+  // exceeds what the resistance holds (rolling).
   glm::quat rollQA{1.0f, 0.0f, 0.0f, 0.0f}, rollQB{1.0f, 0.0f, 0.0f, 0.0f};
   bool rollReferenced = false;
   float lambda = 0.0f, vnBefore = 0.0f;

@@ -86,8 +86,9 @@ struct PhysicsSettings {
   float groundStaticFriction = 0.6f;         ///< Coefficient, combined with the body's.
   float groundDynamicFriction = 0.4f;        ///< Coefficient, combined with the body's.
   float groundRestitution = 0.0f;            ///< Combined with the body's (the larger wins).
-  float groundRollingResistance = 0.0f;  ///< Lever arm, m, added to the body's (see RigidBodyDef).
-  float contactMargin = 0.01f;           ///< Extra speculative detection distance, m, >= 0.
+  float groundRollingResistance =
+      0.0f;                     ///< Lever arm, m, >= 0, added to the body's (RigidBodyDef).
+  float contactMargin = 0.01f;  ///< Extra speculative detection distance, m, >= 0.
   /// Speed, m/s, >= 0, that a body and what it touched in a substep (a body, the ground, a
   /// collider) may separate at after it without being slowed; faster, as from pushing an overlap
   /// apart, is cut to it (or to the restitution target when that is higher). Below it the
@@ -136,7 +137,7 @@ struct DeformingColliderDef {
   double timeOffset = 0.0;                          ///< Animation time at world time 0, s.
   float staticFriction = 0.6f;     ///< Coefficient, combined with the cloth's or the body's.
   float dynamicFriction = 0.4f;    ///< Coefficient, combined with the cloth's or the body's.
-  float rollingResistance = 0.0f;  ///< Lever arm, m, added to a body's (see RigidBodyDef).
+  float rollingResistance = 0.0f;  ///< Lever arm, m, >= 0, added to a body's (RigidBodyDef).
 };
 
 /// A deforming collider owned by a PhysicsWorld.

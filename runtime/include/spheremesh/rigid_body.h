@@ -128,8 +128,8 @@ struct RigidBody {
 
 /// Builds a body from @p def: validates it (throws spheremesh::Error naming the field: no
 /// shape, non-finite pose or velocity, a dynamic body with density <= 0 or zero volume,
-/// friction < 0, restitution outside [0, 1]), computes the mass properties for dynamic bodies
-/// and samples the collision spheres.
+/// friction, damping or rolling resistance < 0 or not finite, restitution outside [0, 1]), computes
+/// the mass properties for dynamic bodies and samples the collision spheres.
 RigidBody makeRigidBody(const RigidBodyDef& def);
 
 /// Collision spheres of @p mesh (see RigidBody::samples), in shape coordinates: every sphere,
