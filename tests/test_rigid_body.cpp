@@ -858,12 +858,10 @@ TEST(RigidBody, BadDefinitionsAreRejected) {
   d.restitution = 2.0f;
   EXPECT_THROW(w.createBody(d), sm::Error);
   d.restitution = 0.0f;
-  d.rollingResistance = -0.001f;
-  EXPECT_THROW(w.createBody(d), sm::Error);
-  d.rollingResistance = NAN;
-  EXPECT_THROW(w.createBody(d), sm::Error);
-  d.rollingResistance = INFINITY;
-  EXPECT_THROW(w.createBody(d), sm::Error);
+  for (float bad : {-0.001f, NAN, INFINITY}) {
+    d.rollingResistance = bad;
+    EXPECT_THROW(w.createBody(d), sm::Error) << bad;
+  }
   d.rollingResistance = 0.0f;
   d.shape = sphere(0.0f);  // a point: zero volume, zero mass
   EXPECT_THROW(w.createBody(d), sm::Error);
@@ -874,12 +872,10 @@ TEST(RigidBody, BadDefinitionsAreRejected) {
   const sm::SphereMesh still = slab(1.0f, 1.0f, 0.05f)->mesh();
   c.animation = std::make_shared<const sm::DeformingShape>(
       still, std::vector<sm::SphereKeyframe>{{0.0f, still.spheres}}, false);
-  c.rollingResistance = -0.001f;
-  EXPECT_THROW(w.createDeformingCollider(c), sm::Error);
-  c.rollingResistance = NAN;
-  EXPECT_THROW(w.createDeformingCollider(c), sm::Error);
-  c.rollingResistance = INFINITY;
-  EXPECT_THROW(w.createDeformingCollider(c), sm::Error);
+  for (float bad : {-0.001f, NAN, INFINITY}) {
+    c.rollingResistance = bad;
+    EXPECT_THROW(w.createDeformingCollider(c), sm::Error) << bad;
+  }
   c.rollingResistance = 0.001f;
   EXPECT_NO_THROW(w.createDeformingCollider(c));
 }

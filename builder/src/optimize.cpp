@@ -162,7 +162,7 @@ Checked polish(const TriangleMesh& mesh, detail::Target target, detail::Target c
   detail::TopologyOptions to;
   if (settings.timeBudgetMs > 0.0)
     to.timeBudgetMs = std::max(1.0, settings.timeBudgetMs * 0.85 - msSince(t0));
-  stageMoves = *moves = 0;
+  *moves = 0;
   if (search) {
     stageMoves = *moves = size_t(detail::refineTopology(coarse, m, to));
     trace("topology search", t0, &target, &m, &mesh);

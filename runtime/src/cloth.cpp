@@ -28,18 +28,14 @@
 #endif
 
 #include "spheremesh/error.h"
+#include "validation.h"
 
 namespace spheremesh {
 
 namespace {
 
-bool finite(glm::vec3 v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
-bool nonNegative(float v) {
-  return std::isfinite(v) && v >= 0.0f;
-}
+using detail::finite;
+using detail::finiteNonNegative;
 
 // Greedy colouring in definition order (deterministic): each constraint takes the lowest colour
 // that neither of its particles has yet.
@@ -379,13 +375,13 @@ Cloth makeCloth(const ClothDef& def) {
       throw Error("cloth: position " + std::to_string(i) + " is not finite");
   if (!(std::isfinite(def.thickness) && def.thickness > 0.0f))
     throw Error("cloth: thickness must be finite and > 0");
-  if (!nonNegative(def.stretchCompliance) || !nonNegative(def.shearCompliance) ||
-      !nonNegative(def.bendCompliance))
+  if (!finiteNonNegative(def.stretchCompliance) || !finiteNonNegative(def.shearCompliance) ||
+      !finiteNonNegative(def.bendCompliance))
     throw Error("cloth: compliance must be finite and >= 0");
   if (!(std::isfinite(def.areaDensity) && def.areaDensity > 0.0f))
     throw Error("cloth: areaDensity must be finite and > 0");
-  if (!nonNegative(def.damping)) throw Error("cloth: damping must be finite and >= 0");
-  if (!nonNegative(def.staticFriction) || !nonNegative(def.dynamicFriction))
+  if (!finiteNonNegative(def.damping)) throw Error("cloth: damping must be finite and >= 0");
+  if (!finiteNonNegative(def.staticFriction) || !finiteNonNegative(def.dynamicFriction))
     throw Error("cloth: friction must be finite and >= 0");
   auto checkIndex = [n](uint32_t i, const char* what) {
     if (i >= n)

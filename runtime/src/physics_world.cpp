@@ -21,6 +21,7 @@
 #include "spheremesh/error.h"
 #include "spheremesh/pair_query.h"
 #include "spheremesh/primitive.h"
+#include "validation.h"
 
 namespace spheremesh {
 
@@ -39,9 +40,8 @@ constexpr uint32_t kGround = UINT32_MAX;
 constexpr uint32_t kFeatureNearest = 255u;
 constexpr uint32_t kFeatureWitness = 1u << 31;
 
-bool finite(glm::vec3 v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
+using detail::finite;
+using detail::finiteNonNegative;
 
 glm::vec3 clampLength(glm::vec3 v, float max) {
   float l2 = glm::dot(v, v);
@@ -501,15 +501,15 @@ PhysicsWorld::PhysicsWorld(const PhysicsSettings& settings)
   if (!(nl > 1e-6f) || !std::isfinite(nl) || !std::isfinite(s.groundHeight))
     throw Error("world: the ground plane needs a finite non-zero normal and a finite height");
   settings_.groundNormal = s.groundNormal / nl;
-  auto nonNeg = [](float v) { return std::isfinite(v) && v >= 0.0f; };
-  if (!nonNeg(s.groundStaticFriction) || !nonNeg(s.groundDynamicFriction))
+  if (!finiteNonNegative(s.groundStaticFriction) || !finiteNonNegative(s.groundDynamicFriction))
     throw Error("world: ground friction must be finite and >= 0");
   if (!(s.groundRestitution >= 0.0f && s.groundRestitution <= 1.0f))
     throw Error("world: groundRestitution must be in [0, 1]");
-  if (!nonNeg(s.groundRollingResistance))
+  if (!finiteNonNegative(s.groundRollingResistance))
     throw Error("world: groundRollingResistance must be finite and >= 0");
-  if (!nonNeg(s.contactMargin)) throw Error("world: contactMargin must be finite and >= 0");
-  if (!nonNeg(s.maxSeparationSpeed))
+  if (!finiteNonNegative(s.contactMargin))
+    throw Error("world: contactMargin must be finite and >= 0");
+  if (!finiteNonNegative(s.maxSeparationSpeed))
     throw Error("world: maxSeparationSpeed must be finite and >= 0");
   // +inf: every overlap corrected at once. NaN tested first: comparing it would raise FE_INVALID.
   if (std::isnan(s.maxDepenetrationSpeed) || !(s.maxDepenetrationSpeed > 0.0f))
@@ -517,7 +517,8 @@ PhysicsWorld::PhysicsWorld(const PhysicsSettings& settings)
   if (!(s.maxLinearSpeed > 0.0f) || !(s.maxAngularSpeed > 0.0f) ||
       !std::isfinite(s.maxLinearSpeed) || !std::isfinite(s.maxAngularSpeed))
     throw Error("world: speed caps must be finite and > 0");
-  if (!nonNeg(s.sleepLinearSpeed) || !nonNeg(s.sleepAngularSpeed) || !nonNeg(s.timeToSleep))
+  if (!finiteNonNegative(s.sleepLinearSpeed) || !finiteNonNegative(s.sleepAngularSpeed) ||
+      !finiteNonNegative(s.timeToSleep))
     throw Error("world: sleep thresholds must be finite and >= 0");
 }
 
@@ -548,10 +549,9 @@ ClothId PhysicsWorld::createCloth(const ClothDef& def) {
 ColliderId PhysicsWorld::createDeformingCollider(const DeformingColliderDef& def) {
   if (!def.animation) throw Error("deforming collider: no animation");
   if (!std::isfinite(def.timeOffset)) throw Error("deforming collider: timeOffset is not finite");
-  if (!(def.staticFriction >= 0.0f) || !(def.dynamicFriction >= 0.0f) ||
-      !std::isfinite(def.staticFriction) || !std::isfinite(def.dynamicFriction))
+  if (!finiteNonNegative(def.staticFriction) || !finiteNonNegative(def.dynamicFriction))
     throw Error("deforming collider: friction must be finite and >= 0");
-  if (!std::isfinite(def.rollingResistance) || def.rollingResistance < 0.0f)
+  if (!finiteNonNegative(def.rollingResistance))
     throw Error("deforming collider: rollingResistance must be finite and >= 0");
   DeformingCollider c;
   c.animation = def.animation;
@@ -1350,6 +1350,11 @@ void PhysicsWorld::detectParticleContacts(float dt) {
 void PhysicsWorld::carryFrictionReferences() {
   if (carried_.empty()) return;
   const float kMaxTurn = 0.02f;
+  // Neither body turned much since orientations @p qa and @p qb (qb unread against the ground).
+  auto turnedLittle = [&](const ContactGroup& g, const glm::quat& qa, const glm::quat& qb) {
+    return turnSince(bodies_[g.a].orientation, qa) < kMaxTurn &&
+           (g.b == kGround || turnSince(bodies_[g.b].orientation, qb) < kMaxTurn);
+  };
   for (const ContactGroup& g : contactGroups_) {
     if (g.deforming) continue;
     // Last step's references of this body pair (or body and ground), a run of carried_.
@@ -1363,8 +1368,7 @@ void PhysicsWorld::carryFrictionReferences() {
       const auto o =
           std::find_if(from, to, [&](const CarriedReference& r) { return r.feature == c.feature; });
       if (o == to || !(glm::dot(o->normal, c.normal) > 0.999f) ||
-          !(turnSince(bodies_[g.a].orientation, o->refQA) < kMaxTurn) ||
-          (g.b != kGround && !(turnSince(bodies_[g.b].orientation, o->refQB) < kMaxTurn)))
+          !turnedLittle(g, o->refQA, o->refQB))
         continue;
       c.refXA = o->refXA;
       c.refQA = o->refQA;
@@ -1373,8 +1377,7 @@ void PhysicsWorld::carryFrictionReferences() {
       c.referenced = true;
       // Rolling resistance's reference likewise (a body held on a slope crept about 0.5 mm/s
       // with it taken anew each step: the hold's residual of each step stayed).
-      if (o->rolled && turnSince(bodies_[g.a].orientation, o->rollQA) < kMaxTurn &&
-          (g.b == kGround || turnSince(bodies_[g.b].orientation, o->rollQB) < kMaxTurn)) {
+      if (o->rolled && turnedLittle(g, o->rollQA, o->rollQB)) {
         c.rollQA = o->rollQA;
         c.rollQB = o->rollQB;
         c.rollReferenced = true;
@@ -1585,10 +1588,11 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       const glm::vec3 turnA = iA * u, turnB = iB * u;
       const float k = glm::dot(u, turnA) + glm::dot(u, turnB);
       if (!(k > 0.0f)) return;
-      const float hold = c.rollingResistance * c.lambda, l = std::min(len / k, hold);
+      const float need = len / k, hold = c.rollingResistance * c.lambda;
+      const float l = std::min(need, hold);
       if (a.movable()) moveAndTurn(a, glm::vec3(0.0f), -l * turnA);
       if (b && b->movable()) moveAndTurn(*b, glm::vec3(0.0f), l * turnB);
-      if (len / k > hold) {
+      if (need > hold) {
         // Rolling: the pose now is the reference from here on, so that a body that stops is
         // held where it stops, not turned back to where it started rolling.
         c.rollQA = a.orientation;

@@ -12,14 +12,14 @@
 #include <glm/gtc/matrix_inverse.hpp>
 
 #include "spheremesh/error.h"
+#include "validation.h"
 
 namespace spheremesh {
 
 namespace {
 
-bool finite(glm::vec3 v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
+using detail::finite;
+using detail::finiteNonNegative;
 
 Sphere lerp(const Sphere& a, const Sphere& b, float t) {
   return {a.center + t * (b.center - a.center), a.radius + t * (b.radius - a.radius)};
@@ -95,16 +95,13 @@ RigidBody makeRigidBody(const RigidBodyDef& def) {
   if (!std::isfinite(qlen) || qlen < 1e-6f) throw Error("body: orientation is not a rotation");
   if (!finite(def.linearVelocity) || !finite(def.angularVelocity))
     throw Error("body: velocity is not finite");
-  if (!(def.staticFriction >= 0.0f) || !(def.dynamicFriction >= 0.0f) ||
-      !std::isfinite(def.staticFriction) || !std::isfinite(def.dynamicFriction))
+  if (!finiteNonNegative(def.staticFriction) || !finiteNonNegative(def.dynamicFriction))
     throw Error("body: friction must be finite and >= 0");
   if (!(def.restitution >= 0.0f && def.restitution <= 1.0f))
     throw Error("body: restitution must be in [0, 1]");
-  // Finite first: an ordered comparison of NaN raises FE_INVALID.
-  if (!std::isfinite(def.rollingResistance) || def.rollingResistance < 0.0f)
+  if (!finiteNonNegative(def.rollingResistance))
     throw Error("body: rollingResistance must be finite and >= 0");
-  if (!(def.linearDamping >= 0.0f) || !(def.angularDamping >= 0.0f) ||
-      !std::isfinite(def.linearDamping) || !std::isfinite(def.angularDamping))
+  if (!finiteNonNegative(def.linearDamping) || !finiteNonNegative(def.angularDamping))
     throw Error("body: damping must be finite and >= 0");
   if (!(def.sampleSpacing > 0.0f) || !std::isfinite(def.sampleSpacing))
     throw Error("body: sampleSpacing must be finite and > 0");
