@@ -404,36 +404,63 @@ TEST(RigidBody, DroppedStarsComeToRest) {
   EXPECT_LE(moving, 3);
 }
 
-// A pile of 216 stars (six layers of 6 x 6, dropped from up to 2.3 m; the benchmark's pile is
-// 1000) comes to rest and falls asleep as one island, in two starts that differ in the stars'
-// orientations. Oracle: a heap of bodies with friction stops. With a new friction reference in
-// every step the slip each step left added up: the heap slumped on for seconds (the 1000-body
-// pile at about 3 mm/s 15 s after the drop, never asleep); this pile fell asleep after 9.3 s in
-// one start and not within 15 s in the other. Now after 3.5-3.6 s; the bound is 8 s.
+// Six layers of 6 x 6 stars, dropped from up to 2.3 m (the benchmark's pile is 1000), each
+// turned by @p turn times its index about one axis, with @p rollingResistance (m) each. Steps
+// until all sleep or 480 steps (8 s) pass; returns the steps taken.
+int dropPileOfStars(float turn, float rollingResistance, sm::PhysicsWorld& w) {
+  const auto shape = star();
+  int n = 0;
+  for (int y = 0; y < 6; ++y)
+    for (int z = 0; z < 6; ++z)
+      for (int x = 0; x < 6; ++x, ++n) {
+        sm::RigidBodyDef d;
+        d.shape = shape;
+        d.density = 500.0f;
+        d.rollingResistance = rollingResistance;
+        d.position = {0.45f * float(x) + 0.02f * float(y % 3), 0.3f + 0.4f * float(y),
+                      0.45f * float(z)};
+        d.orientation = glm::angleAxis(turn * float(n), glm::normalize(glm::vec3(1, 2, 3)));
+        w.createBody(d);
+      }
+  int step = 0;
+  do {  // (the counts are of the last step: none before the first)
+    w.step();
+    ++step;
+  } while (step < 480 && w.stats().awakeBodies > 0);
+  return step;
+}
+
+// The pile of 216 stars comes to rest and falls asleep as one island, in two starts that differ
+// in the stars' orientations. Oracle: a heap of bodies with friction stops. With a new friction
+// reference in every step the slip each step left added up: the heap slumped on for seconds
+// (the 1000-body pile at about 3 mm/s 15 s after the drop, never asleep); this pile fell asleep
+// after 9.3 s in one start and not within 15 s in the other. Now after 3.5-3.6 s; the bound is
+// 8 s.
 TEST(RigidBody, PileOfStarsFallsAsleep) {
   for (float turn : {0.70f, 0.71f}) {
     sm::PhysicsWorld w;
-    const auto shape = star();
-    int n = 0;
-    for (int y = 0; y < 6; ++y)
-      for (int z = 0; z < 6; ++z)
-        for (int x = 0; x < 6; ++x, ++n) {
-          sm::RigidBodyDef d;
-          d.shape = shape;
-          d.density = 500.0f;
-          d.position = {0.45f * float(x) + 0.02f * float(y % 3), 0.3f + 0.4f * float(y),
-                        0.45f * float(z)};
-          d.orientation = glm::angleAxis(turn * float(n), glm::normalize(glm::vec3(1, 2, 3)));
-          w.createBody(d);
-        }
-    int step = 0;
-    do {  // (the counts are of the last step: none before the first)
-      w.step();
-      ++step;
-    } while (step < 480 && w.stats().awakeBodies > 0);
+    const int steps = dropPileOfStars(turn, 0.0f, w);
     EXPECT_EQ(w.stats().awakeBodies, 0u) << "turn " << turn;
-    EXPECT_LT(step, 480) << "turn " << turn;
-    for (uint32_t i = 0; i < uint32_t(n); ++i) EXPECT_TRUE(finite(w.body({i}).position));
+    EXPECT_LT(steps, 480) << "turn " << turn;
+    for (uint32_t i = 0; i < w.bodyCount(); ++i) EXPECT_TRUE(finite(w.body({i}).position));
+  }
+}
+
+// Piles that rock: in these four starts of the pile above (of 48 turns 0.600 + 0.013 k), one
+// star ends up rolling to and fro on a neighbour's spoke (the closest approach of two crossed
+// round cones runs along both as it turns: a rocking chair) and keeps its island awake for good.
+// Rolling without slip loses nothing, the position solve gives a little back in each swing and
+// the impact at its end takes it out again; without static friction the star slides and stops.
+// Rolling resistance is the loss that stops it: with a 0.5 mm arm on each star all 48 starts
+// sleep (these four after 3.3-4.2 s), against 44 without (these four never, in 10 s). Oracle:
+// the rocking star's turn is undone up to arm x load, so the rocking must die out and the pile
+// sleep.
+TEST(RigidBody, RollingResistanceLetsARockingPileSleep) {
+  for (float turn : {0.678f, 0.743f, 0.808f, 1.12f}) {
+    sm::PhysicsWorld w;
+    const int steps = dropPileOfStars(turn, 0.0005f, w);
+    EXPECT_EQ(w.stats().awakeBodies, 0u) << "turn " << turn;
+    EXPECT_LT(steps, 480) << "turn " << turn;
   }
 }
 
