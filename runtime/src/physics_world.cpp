@@ -344,6 +344,14 @@ glm::vec3 closestBarycentric(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c)
   return {1 - v - w, v, w};
 }
 
+// The collider's animation at animation time @p t, in the world's coordinates now.
+SphereMesh animationAt(const DeformingCollider& c, double t) {
+  SphereMesh mesh = c.animation->meshAt(t);
+  if (c.animationShift != glm::dvec3(0.0))
+    for (Sphere& s : mesh.spheres) s.center = glm::vec3(glm::dvec3(s.center) - c.animationShift);
+  return mesh;
+}
+
 }  // namespace
 
 // A sample sphere of body a against body b's surface, the ground plane (b == kGround) or a
@@ -559,13 +567,40 @@ ColliderId PhysicsWorld::createDeformingCollider(const DeformingColliderDef& def
   c.staticFriction = def.staticFriction;
   c.dynamicFriction = def.dynamicFriction;
   c.rollingResistance = def.rollingResistance;
-  SphereMesh mesh = def.animation->meshAt(time() + def.timeOffset);
+  SphereMesh mesh = animationAt(c, time() + def.timeOffset);
   c.spheres = mesh.spheres;
   c.shape = std::make_shared<const Shape>(mesh, kColliderShape);
   c.centerVelocity.assign(c.spheres.size(), glm::vec3(0.0f));
   c.radiusVelocity.assign(c.spheres.size(), 0.0f);
   colliders_.push_back(std::move(c));
   return {uint32_t(colliders_.size() - 1)};
+}
+
+void PhysicsWorld::shiftOrigin(glm::vec3 newOrigin) {
+  if (!finite(newOrigin)) throw Error("shiftOrigin: the new origin is not finite");
+  for (RigidBody& b : bodies_) {
+    b.position -= newOrigin;
+    b.previousPosition -= newOrigin;
+  }
+  for (Cloth& cloth : cloths_) {
+    for (glm::vec3& p : cloth.particles.position) p -= newOrigin;
+    for (glm::vec3& p : cloth.particles.previous) p -= newOrigin;
+  }
+  for (DeformingCollider& c : colliders_) {
+    c.animationShift += glm::dvec3(newOrigin);
+    SphereMesh mesh = c.shape->mesh();
+    for (Sphere& s : mesh.spheres) s.center -= newOrigin;
+    c.spheres = mesh.spheres;
+    c.shape = std::make_shared<const Shape>(mesh, kColliderShape);
+  }
+  settings_.groundHeight -= glm::dot(settings_.groundNormal, newOrigin);
+  // What the next step reads of this one's contacts: the friction references (carried to the
+  // next step's contacts of the same features) are world poses. The rest is rebuilt by the next
+  // detection.
+  for (RigidContact& c : bodyContacts_) {
+    c.refXA -= newOrigin;
+    if (c.b != kGround) c.refXB -= newOrigin;
+  }
 }
 
 void PhysicsWorld::setBodyVelocity(RigidBodyId id, glm::vec3 linear, glm::vec3 angular) {
@@ -633,7 +668,7 @@ void PhysicsWorld::step() {
 void PhysicsWorld::updateColliders(float dt) {
   double t1 = time() + double(dt);
   for (DeformingCollider& c : colliders_) {
-    SphereMesh mesh = c.animation->meshAt(t1 + c.timeOffset);
+    SphereMesh mesh = animationAt(c, t1 + c.timeOffset);
     c.maxSurfaceSpeed = 0.0f;
     for (size_t i = 0; i < c.spheres.size(); ++i) {
       c.centerVelocity[i] = (mesh.spheres[i].center - c.spheres[i].center) / dt;

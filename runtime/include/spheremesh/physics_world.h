@@ -152,6 +152,9 @@ struct DeformingCollider {
   float staticFriction = 0.6f;                      ///< From the definition.
   float dynamicFriction = 0.4f;                     ///< From the definition.
   float rollingResistance = 0.0f;                   ///< From the definition, m.
+  /// Subtracted from its animation's sphere centres: how far the world's origin has moved
+  /// (PhysicsWorld::shiftOrigin()) since the collider was created.
+  glm::dvec3 animationShift{0.0};
 
   /// Velocity of the surface point @p point (normal @p normal) of primitive @p primitive of
   /// shape: the corner spheres' velocities blended by the weights of @p point projected onto the
@@ -199,6 +202,14 @@ class PhysicsWorld {
   void setBodyVelocity(RigidBodyId id, glm::vec3 linear, glm::vec3 angular);
   /// Teleports a body: shape origin to @p position, rotation @p orientation; wakes it.
   void setBodyTransform(RigidBodyId id, glm::vec3 position, glm::quat orientation);
+  /// Moves the world's origin to @p newOrigin (given in the coordinates in use until now): every
+  /// position becomes position - newOrigin, between steps, with velocities, orientations,
+  /// contacts and sleep unchanged: bodies, cloth particles, deforming colliders (their
+  /// animations are shifted as they play), the ground plane and the friction references kept
+  /// for the next step. Far from the origin float positions step coarsely (6e-5 m 1 km out, so
+  /// a body coasting there at 0.01 m/s does not move); a world that goes far should keep its
+  /// origin near the action. Throws spheremesh::Error for a non-finite @p newOrigin.
+  void shiftOrigin(glm::vec3 newOrigin);
   /// The cloth @p id.
   const Cloth& cloth(ClothId id) const { return cloths_[id.index]; }
   /// The cloth @p id, for pinning and moving particles between steps.
