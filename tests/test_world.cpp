@@ -14,6 +14,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "spheremesh/debug_draw.h"
+#include "spheremesh/error.h"
 #include "spheremesh/world.h"
 
 namespace spheremesh {
@@ -198,6 +199,33 @@ TEST(World, IncrementalMovesDestroyAndReuse) {
     checkAll(s, 60);
   }
   s.world.destroyBody(BodyId{});  // a null handle is ignored
+}
+
+// shiftOrigin() moves every body and the broad phase by the same offset: the translations are
+// the old ones minus the shift, every query still equals brute force over the moved bodies
+// (with free tree nodes left by destroyed bodies), the overlapping pairs are the same bodies as
+// before, and a non-finite shift throws and moves nothing.
+TEST(World, ShiftOriginMovesBodiesAndBroadPhaseTogether) {
+  Scene s;
+  std::vector<BodyId> ids;
+  for (int k = 0; k < 300; ++k) ids.push_back(s.add(k));
+  for (size_t i = 0; i < ids.size(); i += 13) s.world.destroyBody(ids[i]);
+  s.world.updatePairs();
+  std::vector<BodyPair> before;
+  s.world.overlappingPairs(before);
+  std::vector<Transform> was;
+  for (BodyId id : s.world.bodies()) was.push_back(s.world.transform(id));
+  const glm::vec3 shift(3.5f, -2.25f, 1.75f);
+  s.world.shiftOrigin(shift);
+  const std::vector<BodyId> live = s.world.bodies();
+  for (size_t i = 0; i < live.size(); ++i)
+    EXPECT_EQ(s.world.transform(live[i]).translation, was[i].translation - shift);
+  std::vector<BodyPair> after;
+  s.world.overlappingPairs(after);
+  EXPECT_EQ(after, before);
+  checkAll(s, 60);
+  EXPECT_THROW(s.world.shiftOrigin(glm::vec3(NAN, 0.0f, 0.0f)), Error);
+  EXPECT_EQ(s.world.transform(live[0]).translation, was[0].translation - shift);
 }
 
 struct Counter {

@@ -53,6 +53,14 @@ void DynamicTree::destroy(int32_t id) {
   --proxies_;
 }
 
+void DynamicTree::shift(glm::vec3 offset) {
+  // Free nodes too: their boxes are unread, and one pass keeps it simple.
+  for (Node& node : nodes_) {
+    node.box.min -= offset;
+    node.box.max -= offset;
+  }
+}
+
 void DynamicTree::move(int32_t id, const Aabb& box) {
   removeLeaf(id);
   nodes_[id].box = box;

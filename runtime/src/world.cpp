@@ -10,6 +10,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "spheremesh/error.h"
+
 namespace spheremesh {
 
 Aabb World::fatten(const Aabb& b) const {
@@ -72,6 +74,22 @@ void World::setTransform(BodyId id, const Transform& t) {
   if (fat.contains(b.box.min) && fat.contains(b.box.max)) return;
   tree_.move(b.proxy, fatten(b.box));
   markMoved(id.index);
+}
+
+void World::shiftOrigin(glm::vec3 newOrigin) {
+  if (!std::isfinite(newOrigin.x) || !std::isfinite(newOrigin.y) || !std::isfinite(newOrigin.z))
+    throw Error("shiftOrigin: the new origin is not finite");
+  tree_.shift(newOrigin);
+  for (uint32_t i = 0; i < bodies_.size(); ++i) {
+    Body& b = bodies_[i];
+    if (!b.alive) continue;
+    b.transform.translation -= newOrigin;
+    b.box = transformBox(b.transform, b.shape->bounds());
+    // The shifted fat box may miss the recomputed box by a rounding; every pair is redone.
+    const Aabb& fat = tree_.box(b.proxy);
+    if (!fat.contains(b.box.min) || !fat.contains(b.box.max)) tree_.move(b.proxy, fatten(b.box));
+    markMoved(i);
+  }
 }
 
 void World::markMoved(uint32_t index) {

@@ -28,6 +28,8 @@ class DynamicTree {
   void destroy(int32_t id);
   /// Replaces the box of proxy @p id (remove and reinsert); O(log n).
   void move(int32_t id, const Aabb& box);
+  /// Moves every box by -@p offset (a new origin at @p offset): the tree's shape is unchanged.
+  void shift(glm::vec3 offset);
   /// The stored box of proxy @p id.
   const Aabb& box(int32_t id) const { return nodes_[id].box; }
   /// The caller's value of proxy @p id.

@@ -88,6 +88,12 @@ class World {
   bool valid(BodyId id) const;
   /// Moves a body (teleport); the broad phase updates when it leaves its fat box.
   void setTransform(BodyId id, const Transform& t);
+  /// Moves the world's origin to @p newOrigin (in the coordinates in use until now): every
+  /// body's translation becomes translation - newOrigin, and the broad phase moves with them
+  /// (its pairs are found anew by the next updatePairs()). Far from the origin float positions
+  /// step coarsely (6e-5 m 1 km out); keep the origin near the action. Throws spheremesh::Error
+  /// for a non-finite @p newOrigin, changing nothing.
+  void shiftOrigin(glm::vec3 newOrigin);
   /// Where a body is.
   const Transform& transform(BodyId id) const { return bodies_[id.index].transform; }
   /// The body's shape placed in the world.
