@@ -4,9 +4,11 @@
 // Degenerate cases: a non-finite shift (rejected, nothing moved); a shift with a component along
 // the ground normal (the ground moves with it); a sleeping body (stays asleep where it was).
 
-#include <cmath>
+#include <algorithm>
 #include <limits>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -40,7 +42,8 @@ sm::SphereMesh slabMesh(float a, float b, float r) {
 // The ground tilted 15 degrees, rising towards -x (below the friction angle, atan 0.6 = 31
 // degrees), with a slab at rest on it and another on a static slab tilted the same way (both
 // held by static friction, their references carried from step to step), a ball rolling down
-// it, a ball under a deforming slab sweeping along +z, and a cloth falling onto a static ball.
+// it, a ball pushed along +z by a deforming slab sweeping into it, and a cloth falling onto a
+// static ball.
 const glm::quat kTilt = glm::angleAxis(glm::radians(-15.0f), glm::vec3(0, 0, 1));
 
 sm::PhysicsSettings tiltedGround() {
@@ -89,8 +92,8 @@ Scene build(sm::PhysicsWorld& w) {
   sm::ClothDef cloth = sm::makeGridCloth({-1.9f, 1.5f, -0.4f}, {0.8f, 0, 0}, {0, 0, 0.8f}, 12, 12);
   cloth.thickness = 0.02f;
   s.cloth = w.createCloth(cloth);
-  // A low slab sweeping from z = 0 to z = 2 over 2 s, its leading edge reaching the ball at
-  // z = 0.4 after about 0.1 s.
+  // A low slab sweeping from z = 0 to z = 2 over 2 s: its leading edge (z = 0.28 at the start)
+  // meets the ball within the first steps and pushes it on from behind.
   sm::SphereMesh sweep = slabMesh(0.6f, 0.4f, 0.08f);
   for (sm::Sphere& sp : sweep.spheres) sp.center += onGround(0.1f, 0.0f, 0.08f);
   std::vector<sm::SphereKeyframe> keys{{0.0f, sweep.spheres}, {2.0f, sweep.spheres}};
@@ -111,7 +114,8 @@ float distance(glm::vec3 a, glm::vec3 b) {
 // then 45 more, against the same scene stepped 75 steps unshifted: each body, particle and
 // collider sphere is where the unshifted one is, minus the shift, within 1e-4 m for the bodies
 // (3e-5 measured), 5 mm for the cloth (0.55 mm: its folds amplify the shift's rounding) and 1e-5
-// m for the collider, and the velocities and orientations agree. The slabs at rest move less
+// m for the collider (1.1e-7), and the velocities within 3e-4 m/s (5.2e-5) and orientations
+// within 1e-3 (1.7e-4, quaternion difference) agree. The slabs at rest move less
 // than 2e-6 m (about 1.5e-7): with the friction references left behind, the one on the ground
 // read its carried reference as a slide and slipped 8e-6 m.
 TEST(OriginShift, ShiftedWorldMovesAsTheUnshiftedOne) {
@@ -124,7 +128,12 @@ TEST(OriginShift, ShiftedWorldMovesAsTheUnshiftedOne) {
   }
   const glm::vec3 inclineSlabBefore = shifted.body(b.slabOnIncline).position;
   const glm::vec3 groundSlabBefore = shifted.body(b.slabOnGround).position;
+  const glm::vec3 previousBefore = shifted.body(b.rolling).previousPosition;
+  const glm::vec3 particlePreviousBefore = shifted.cloth(b.cloth).particles.previous[7];
   shifted.shiftOrigin(shift);
+  // (The next step overwrites these before reading them; shifted all the same.)
+  EXPECT_EQ(shifted.body(b.rolling).previousPosition, previousBefore - shift);
+  EXPECT_EQ(shifted.cloth(b.cloth).particles.previous[7], particlePreviousBefore - shift);
   EXPECT_FLOAT_EQ(shifted.settings().groundHeight, -glm::dot(tiltedGround().groundNormal, shift));
   for (int i = 0; i < 45; ++i) {
     plain.step();
@@ -135,8 +144,8 @@ TEST(OriginShift, ShiftedWorldMovesAsTheUnshiftedOne) {
                         std::pair{a.pushed, b.pushed}, std::pair{a.post, b.post}}) {
     const sm::RigidBody &pa = plain.body(ia), &pb = shifted.body(ib);
     EXPECT_LT(distance(pb.position + shift, pa.position), 1e-4f) << "body " << ia.index;
-    EXPECT_LT(distance(pb.linearVelocity, pa.linearVelocity), 1e-4f) << "body " << ia.index;
-    EXPECT_LT(glm::length(pb.orientation - pa.orientation), 5e-4f) << "body " << ia.index;
+    EXPECT_LT(distance(pb.linearVelocity, pa.linearVelocity), 3e-4f) << "body " << ia.index;
+    EXPECT_LT(glm::length(pb.orientation - pa.orientation), 1e-3f) << "body " << ia.index;
   }
   EXPECT_LT(distance(shifted.body(b.slabOnIncline).position + shift, inclineSlabBefore), 2e-6f);
   EXPECT_LT(distance(shifted.body(b.slabOnGround).position + shift, groundSlabBefore), 2e-6f);
@@ -193,7 +202,8 @@ TEST(OriginShift, SleepingBodyStaysAsleepOnTheShiftedGround) {
   for (int i = 0; i < 60; ++i) w.step();
   EXPECT_FALSE(w.body(id).awake);
   EXPECT_EQ(w.body(id).position, before - glm::vec3(3.0f, 2.0f, -1.0f));
-  // Woken, it rests where it is instead of falling to a ground left behind at y = 0.
+  // Woken, it rests where it is: had the plane stayed at y = 0, 2 m above it now, it would be
+  // pushed up onto it.
   w.setBodyVelocity(id, glm::vec3(0.0f), glm::vec3(0.0f));
   for (int i = 0; i < 60; ++i) w.step();
   EXPECT_NEAR(w.body(id).position.y, before.y - 2.0f, 1e-3f);

@@ -202,30 +202,52 @@ TEST(World, IncrementalMovesDestroyAndReuse) {
 }
 
 // shiftOrigin() moves every body and the broad phase by the same offset: the translations are
-// the old ones minus the shift, every query still equals brute force over the moved bodies
-// (with free tree nodes left by destroyed bodies), the overlapping pairs are the same bodies as
-// before, and a non-finite shift throws and moves nothing.
+// the old ones minus the shift, the fat boxes too (bit for bit, the tree's shape unchanged: no
+// body re-inserted), every query still equals brute force over the moved bodies (with free tree
+// nodes left by destroyed bodies), the overlapping pairs are the same bodies as before, and a
+// non-finite shift throws and moves nothing. With no fat margin (WorldSettings{0, 0}) the tight
+// boxes recomputed after the shift can poke out of the shifted ones by a rounding: those bodies
+// are re-inserted, and the incremental pair list still equals the full recomputation.
 TEST(World, ShiftOriginMovesBodiesAndBroadPhaseTogether) {
-  Scene s;
-  std::vector<BodyId> ids;
-  for (int k = 0; k < 300; ++k) ids.push_back(s.add(k));
-  for (size_t i = 0; i < ids.size(); i += 13) s.world.destroyBody(ids[i]);
-  s.world.updatePairs();
-  std::vector<BodyPair> before;
-  s.world.overlappingPairs(before);
-  std::vector<Transform> was;
-  for (BodyId id : s.world.bodies()) was.push_back(s.world.transform(id));
-  const glm::vec3 shift(3.5f, -2.25f, 1.75f);
-  s.world.shiftOrigin(shift);
-  const std::vector<BodyId> live = s.world.bodies();
-  for (size_t i = 0; i < live.size(); ++i)
-    EXPECT_EQ(s.world.transform(live[i]).translation, was[i].translation - shift);
-  std::vector<BodyPair> after;
-  s.world.overlappingPairs(after);
-  EXPECT_EQ(after, before);
-  checkAll(s, 60);
-  EXPECT_THROW(s.world.shiftOrigin(glm::vec3(NAN, 0.0f, 0.0f)), Error);
-  EXPECT_EQ(s.world.transform(live[0]).translation, was[0].translation - shift);
+  for (bool margin : {true, false}) {
+    Scene s;
+    if (!margin) s.world = World(WorldSettings{0.0f, 0.0f});
+    std::vector<BodyId> ids;
+    for (int k = 0; k < 300; ++k) ids.push_back(s.add(k));
+    for (size_t i = 0; i < ids.size(); i += 13) s.world.destroyBody(ids[i]);
+    s.world.updatePairs();
+    std::vector<BodyPair> before;
+    s.world.overlappingPairs(before);
+    std::vector<Transform> was;
+    std::vector<Aabb> fatWas;
+    for (BodyId id : s.world.bodies()) {
+      was.push_back(s.world.transform(id));
+      fatWas.push_back(s.world.fatBounds(id));
+    }
+    const int height = s.world.broadPhase().height();
+    const glm::vec3 shift(3.5f, -2.25f, 1.75f);
+    s.world.shiftOrigin(shift);
+    const std::vector<BodyId> live = s.world.bodies();
+    int reinserted = 0;
+    for (size_t i = 0; i < live.size(); ++i) {
+      EXPECT_EQ(s.world.transform(live[i]).translation, was[i].translation - shift);
+      const Aabb& fat = s.world.fatBounds(live[i]);
+      reinserted += fat.min != fatWas[i].min - shift || fat.max != fatWas[i].max - shift;
+    }
+    if (margin) {
+      EXPECT_EQ(reinserted, 0);
+      EXPECT_EQ(s.world.broadPhase().height(), height);
+    }
+    std::vector<BodyPair> after;
+    s.world.overlappingPairs(after);
+    EXPECT_EQ(after, before) << "margin " << margin;
+    checkAll(s, 60);
+    EXPECT_THROW(s.world.shiftOrigin(glm::vec3(NAN, 0.0f, 0.0f)), Error);
+    EXPECT_EQ(s.world.transform(live[0]).translation, was[0].translation - shift);
+    if (!margin) {
+      EXPECT_GT(reinserted, 0);  // the branch ran
+    }
+  }
 }
 
 struct Counter {

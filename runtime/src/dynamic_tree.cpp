@@ -54,7 +54,9 @@ void DynamicTree::destroy(int32_t id) {
 }
 
 void DynamicTree::shift(glm::vec3 offset) {
-  // Free nodes too: their boxes are unread, and one pass keeps it simple.
+  // Each box on its own: subtracting the same value keeps the order of floats (rounding is
+  // monotonic), so a parent still holds its children and overlapping boxes still overlap. Free
+  // nodes too: their boxes are unread, and one pass keeps it simple.
   for (Node& node : nodes_) {
     node.box.min -= offset;
     node.box.max -= offset;

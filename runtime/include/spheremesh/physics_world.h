@@ -131,7 +131,9 @@ struct ColliderId {
 };
 
 /// A kinematic deforming sphere-mesh collider: pushes cloth and dynamic bodies with the velocity
-/// of its surface, moves by its animation only.
+/// of its surface, moves by its animation only. The animation is taken in the world's
+/// coordinates at the collider's creation and shifted by every later PhysicsWorld::shiftOrigin()
+/// (so one clip given to colliders created on either side of a shift plays in two places).
 struct DeformingColliderDef {
   std::shared_ptr<const DeformingShape> animation;  ///< Required.
   double timeOffset = 0.0;                          ///< Animation time at world time 0, s.
@@ -208,7 +210,9 @@ class PhysicsWorld {
   /// animations are shifted as they play), the ground plane and the friction references kept
   /// for the next step. Far from the origin float positions step coarsely (6e-5 m 1 km out, so
   /// a body coasting there at 0.01 m/s does not move); a world that goes far should keep its
-  /// origin near the action. Throws spheremesh::Error for a non-finite @p newOrigin.
+  /// origin near the action. Positions the caller keeps (kinematic or pinned-particle targets,
+  /// later definitions, render poses) are the caller's to re-express; settings().groundHeight
+  /// reads the shifted plane. Throws spheremesh::Error for a non-finite @p newOrigin.
   void shiftOrigin(glm::vec3 newOrigin);
   /// The cloth @p id.
   const Cloth& cloth(ClothId id) const { return cloths_[id.index]; }

@@ -45,8 +45,8 @@ struct RigidBodyDef {
   /// Rolling resistance as a lever arm, m, >= 0: a contact resists the bodies' relative turn
   /// about axes in its plane with a torque of at most the summed arms of both sides times its
   /// normal force (0: rolls freely, and a body that can rock on a rounded contact, a star on
-  /// another's spoke, may rock for good; 0.5 mm lets such piles sleep, at about 15% more solver
-  /// time while they are awake).
+  /// another's spoke, may rock for good; 0.5 mm lets piles of such bodies sleep, at about 15%
+  /// more step time while they are awake).
   float rollingResistance = 0.0f;
   float linearDamping = 0.0f;    ///< 1/s.
   float angularDamping = 0.05f;  ///< 1/s.
