@@ -18,25 +18,21 @@
 #include "spheremesh/error.h"
 #include "spheremesh/physics_world.h"
 
+#include "body_shapes.h"
+
 namespace sm = spheremesh;
 
 namespace {
 
-std::shared_ptr<const sm::Shape> sphere(float r) {
-  sm::SphereMesh m;
-  m.spheres = {{{0, 0, 0}, r}};
-  return std::make_shared<const sm::Shape>(m);
-}
+using sm::test::slabMesh;
+using sm::test::sphere;
 
-// A slab of @p a by @p b in the plane y = 0, swept by radius r.
-sm::SphereMesh slabMesh(float a, float b, float r) {
-  sm::SphereMesh m;
-  m.spheres = {{{-a / 2, 0, -b / 2}, r},
-               {{a / 2, 0, -b / 2}, r},
-               {{a / 2, 0, b / 2}, r},
-               {{-a / 2, 0, b / 2}, r}};
-  m.triangles = {{0, 1, 2}, {0, 2, 3}};
-  return m;
+// A dynamic ball of radius 0.1 m at @p position.
+sm::RigidBodyId ball(sm::PhysicsWorld& w, glm::vec3 position) {
+  sm::RigidBodyDef d;
+  d.shape = sphere(0.1f);
+  d.position = position;
+  return w.createBody(d);
 }
 
 // The ground tilted 15 degrees, rising towards -x (below the friction angle, atan 0.6 = 31
@@ -191,10 +187,7 @@ TEST(OriginShift, BodyFarOutMovesExactlyOnceTheOriginIsNearIt) {
 // the ground: the plane moved with it.
 TEST(OriginShift, SleepingBodyStaysAsleepOnTheShiftedGround) {
   sm::PhysicsWorld w;
-  sm::RigidBodyDef d;
-  d.shape = sphere(0.1f);
-  d.position = {0.0f, 0.1f, 0.0f};
-  const sm::RigidBodyId id = w.createBody(d);
+  const sm::RigidBodyId id = ball(w, {0.0f, 0.1f, 0.0f});
   for (int i = 0; i < 120 && w.body(id).awake; ++i) w.step();
   ASSERT_FALSE(w.body(id).awake);
   const glm::vec3 before = w.body(id).position;
@@ -212,10 +205,7 @@ TEST(OriginShift, SleepingBodyStaysAsleepOnTheShiftedGround) {
 // NaN and infinite shifts are rejected with a message naming the call; nothing moves.
 TEST(OriginShift, NonFiniteShiftIsRejected) {
   sm::PhysicsWorld w;
-  sm::RigidBodyDef d;
-  d.shape = sphere(0.1f);
-  d.position = {0.0f, 1.0f, 0.0f};
-  const sm::RigidBodyId id = w.createBody(d);
+  const sm::RigidBodyId id = ball(w, {0.0f, 1.0f, 0.0f});
   const glm::vec3 before = w.body(id).position;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();

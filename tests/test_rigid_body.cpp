@@ -20,39 +20,21 @@
 #include "spheremesh/pair_query.h"
 #include "spheremesh/physics_world.h"
 
+#include "body_shapes.h"
+
 namespace sm = spheremesh;
 
 namespace {
 
-std::shared_ptr<const sm::Shape> sphere(float r) {
-  sm::SphereMesh m;
-  m.spheres = {{{0, 0, 0}, r}};
-  return std::make_shared<const sm::Shape>(m);
-}
+using sm::test::slab;
+using sm::test::slabMesh;
+using sm::test::sphere;
 
 std::shared_ptr<const sm::Shape> capsule(float length, float r) {
   sm::SphereMesh m;
   m.spheres = {{{-0.5f * length, 0, 0}, r}, {{0.5f * length, 0, 0}, r}};
   m.segments = {{0, 1}};
   return std::make_shared<const sm::Shape>(m);
-}
-
-// Rectangle a (x) by b (z) in the plane y = 0 swept by radius r: a box-like slab 2r thick.
-std::shared_ptr<const sm::Shape> slab(float a, float b, float r) {
-  sm::SphereMesh m;
-  m.spheres = {{{-a / 2, 0, -b / 2}, r},
-               {{a / 2, 0, -b / 2}, r},
-               {{a / 2, 0, b / 2}, r},
-               {{-a / 2, 0, b / 2}, r}};
-  m.triangles = {{0, 1, 2}, {0, 2, 3}};
-  return std::make_shared<const sm::Shape>(m);
-}
-
-// The slab mesh of slab() with its spheres moved by @p offset.
-sm::SphereMesh slabMesh(float a, float b, float r, glm::vec3 offset) {
-  sm::SphereMesh m = slab(a, b, r)->mesh();
-  for (sm::Sphere& s : m.spheres) s.center += offset;
-  return m;
 }
 
 // A deforming collider whose spheres are @p mesh's translated linearly by @p keys (time,
