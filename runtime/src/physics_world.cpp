@@ -357,30 +357,37 @@ SphereMesh animationAt(const DeformingCollider& c, double t) {
 // A sample sphere of body a against body b's surface, the ground plane (b == kGround) or a
 // deforming collider's surface (deforming: b == kGround, collider names it).
 struct PhysicsWorld::RigidContact {
-  uint32_t a = 0, b = kGround;
+  // The fields every substep reads of every contact, skipped ones included, first: they share a
+  // cache line (the rest is read only for contacts that are evaluated).
+  // A lower bound of the separation at its group's snapshot (<= 0: touching), and one of the
+  // distance from b's centre of mass to the sample centre then (see ContactGroup).
+  float gap = 0.0f, reach = 0.0f;
+  float lambda = 0.0f;
+  // The overlap found at detection (0 against a deforming collider, whose own motion makes it):
+  // the position solve takes it out no faster than maxDepenetrationSpeed.
+  float held = 0.0f;
   uint32_t collider = kGround;  // deforming collider index, or kGround when not one
+  uint32_t a = 0, b = kGround;
   // Which contact of its group this is, the same from step to step while the same features
   // touch (kFeature* below): a sticking contact keeps its friction reference across steps.
   uint32_t feature = 0;
   bool touched = false;
   bool referenced = false;      // refXA... hold the pose of its present touch (unset while apart)
-  glm::vec3 sampleLocal{0.0f};  // a's sample centre, body-local
-  float sampleRadius = 0.0f;
-  glm::vec3 anchor{0.0f};  // b-local surface point, deforming world point at step end, or unused
-  glm::vec3 normal{0.0f};  // b-local outward normal, or world (ground, deforming)
-  glm::vec3 surfaceVelocity{0.0f};  // deforming only: the collider's surface velocity there
-  // A lower bound of the separation at its group's snapshot (<= 0: touching), and one of the
-  // distance from b's centre of mass to the sample centre then (see ContactGroup).
-  float gap = 0.0f, reach = 0.0f;
+  bool rollReferenced = false;  // rollQA and rollQB hold rolling resistance's reference
+  // The normal's summed w (with turnA and turnB below), from its correction in the substep.
+  float wN = 0.0f;
   float staticFriction = 0.0f, dynamicFriction = 0.0f, restitution = 0.0f;
   float rollingResistance = 0.0f;  // summed lever arms of both sides, m
+  float sampleRadius = 0.0f, vnBefore = 0.0f;
+  glm::vec3 sampleLocal{0.0f};  // a's sample centre, body-local
+  glm::vec3 anchor{0.0f};  // b-local surface point, deforming world point at step end, or unused
+  glm::vec3 normal{0.0f};  // b-local outward normal, or world (ground, deforming)
   // Substep state of the last position solve.
   glm::vec3 n{0.0f}, rA{0.0f}, rB{0.0f};
-  // The normal's levers at rA and rB (Lever::turn of each body) and their summed w, from its
-  // correction in the substep (a contact is measured at most once a substep): reused by the
-  // velocity solve.
+  // The normal's levers at rA and rB (Lever::turn of each body), from its correction in the
+  // substep (a contact is measured at most once a substep): reused by the velocity solve.
   glm::vec3 turnA{0.0f}, turnB{0.0f};
-  float wN = 0.0f;
+  glm::vec3 surfaceVelocity{0.0f};  // deforming only: the collider's surface velocity there
   // Static friction's reference: the bodies' pose at the start of the substep in which this
   // touch was first corrected, in this step or an earlier one (carryFrictionReferences()),
   // moved to the pose then whenever it slides; and that time since the step start (read for
@@ -393,11 +400,6 @@ struct PhysicsWorld::RigidContact {
   // friction's, carryFrictionReferences()), moved to the pose then whenever the turn since
   // exceeds what the resistance holds (rolling).
   glm::quat rollQA{1.0f, 0.0f, 0.0f, 0.0f}, rollQB{1.0f, 0.0f, 0.0f, 0.0f};
-  bool rollReferenced = false;
-  float lambda = 0.0f, vnBefore = 0.0f;
-  // The overlap found at detection (0 against a deforming collider, whose own motion makes it):
-  // the position solve takes it out no faster than maxDepenetrationSpeed.
-  float held = 0.0f;
 
   // Takes a's (and b's, unless null) pose at the start of the substep (@p substepStart) or now
   // as static friction's reference, at @p time since the step start.
