@@ -80,15 +80,17 @@ void BM_AnimatedClothOnSphereMesh(benchmark::State& state) {
 }
 BENCHMARK(BM_AnimatedClothOnSphereMesh)->Unit(benchmark::kMillisecond)->Iterations(60);
 
-// The pile of BM_RigidPile, built and warmed up the same way.
+// The pile of BM_RigidPile, built and warmed up the same way, each star with a rolling
+// resistance arm of @p rollingResistance (m).
 void buildPile(sm::PhysicsWorld& world, int n, const std::shared_ptr<const sm::Shape>& shape,
-               int warmUp = 60) {
+               int warmUp = 60, float rollingResistance = 0.0f) {
   for (int i = 0; i < n; ++i) {
     sm::RigidBodyDef d;
     d.shape = shape;
     d.position = pilePosition(i);
     d.orientation = glm::angleAxis(0.7f * i, glm::normalize(glm::vec3(1, 2, 3)));
     d.density = 500.0f;
+    d.rollingResistance = rollingResistance;
     world.createBody(d);
   }
   for (int i = 0; i < warmUp; ++i) world.step();  // 60: 1 s, the lower layers have landed
@@ -104,6 +106,18 @@ void BM_RigidPile(benchmark::State& state) {
   state.counters["awake"] = world.stats().awakeBodies;
 }
 BENCHMARK(BM_RigidPile)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(30);
+
+// BM_RigidPile with a 0.5 mm rolling-resistance arm on every star: what the remedy for piles
+// that rock for good costs while the pile is awake (benchmarks/README.md, "Pile, ninth round").
+void BM_RigidPileRolling(benchmark::State& state) {
+  sm::PhysicsWorld world;
+  auto shape = std::make_shared<const sm::Shape>(starMesh());
+  buildPile(world, int(state.range(0)), shape, 60, 0.0005f);
+  for (auto _ : state) world.step();
+  state.counters["contacts"] = world.stats().rigidContacts;
+  state.counters["awake"] = world.stats().awakeBodies;
+}
+BENCHMARK(BM_RigidPileRolling)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(30);
 
 // The same pile over its life, after @p warm-up steps: 0 (the layers still falling apart from
 // each other) and 300 (5 s: landed, and asleep, its one island, since between 4 and 5 s; until
