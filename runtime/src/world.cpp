@@ -11,6 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "spheremesh/error.h"
+#include "validation.h"
 
 namespace spheremesh {
 
@@ -77,18 +78,16 @@ void World::setTransform(BodyId id, const Transform& t) {
 }
 
 void World::shiftOrigin(glm::vec3 newOrigin) {
-  if (!std::isfinite(newOrigin.x) || !std::isfinite(newOrigin.y) || !std::isfinite(newOrigin.z))
-    throw Error("shiftOrigin: the new origin is not finite");
+  if (!detail::finite(newOrigin)) throw Error("shiftOrigin: the new origin is not finite");
+  // Every fat box moved by the same subtraction (rounding is monotonic): the boxes that
+  // overlapped still do, so the pair list stays right. Each body then moves like any other:
+  // only one whose recomputed box a rounding leaves outside its shifted fat box is re-inserted.
   tree_.shift(newOrigin);
   for (uint32_t i = 0; i < bodies_.size(); ++i) {
-    Body& b = bodies_[i];
-    if (!b.alive) continue;
-    b.transform.translation -= newOrigin;
-    b.box = transformBox(b.transform, b.shape->bounds());
-    // The shifted fat box may miss the recomputed box by a rounding; every pair is redone.
-    const Aabb& fat = tree_.box(b.proxy);
-    if (!fat.contains(b.box.min) || !fat.contains(b.box.max)) tree_.move(b.proxy, fatten(b.box));
-    markMoved(i);
+    if (!bodies_[i].alive) continue;
+    Transform t = bodies_[i].transform;
+    t.translation -= newOrigin;
+    setTransform(idOf(i), t);
   }
 }
 

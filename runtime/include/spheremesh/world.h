@@ -90,7 +90,7 @@ class World {
   void setTransform(BodyId id, const Transform& t);
   /// Moves the world's origin to @p newOrigin (in the coordinates in use until now): every
   /// body's translation becomes translation - newOrigin, and the broad phase moves with them
-  /// (its pairs are found anew by the next updatePairs()). Far from the origin float positions
+  /// (its boxes shifted in place, its pairs kept). Far from the origin float positions
   /// step coarsely (6e-5 m 1 km out); keep the origin near the action. Throws spheremesh::Error
   /// for a non-finite @p newOrigin, changing nothing.
   void shiftOrigin(glm::vec3 newOrigin);
