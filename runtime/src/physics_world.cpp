@@ -413,6 +413,14 @@ struct PhysicsWorld::RigidContact {
     refTime = time;
     referenced = true;
   }
+
+  // Takes a's (and b's, unless null) orientation at the start of the substep (@p substepStart)
+  // or now as rolling resistance's reference.
+  void referRolling(const RigidBody& a, const RigidBody* b, bool substepStart) {
+    rollQA = substepStart ? a.previousOrientation : a.orientation;
+    if (b) rollQB = substepStart ? b->previousOrientation : b->orientation;
+    rollReferenced = true;
+  }
 };
 
 // The contacts [first, end) of one body against one other body, the ground or one deforming
@@ -1609,11 +1617,7 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
     // friction makes of each substep's slip was left, and a ball on a 2-degree slope held by a
     // 5 mm arm crept at 1.4 mm/s. The ground and deforming colliders do not turn.
     auto holdRolling = [&](RigidContact& c, const glm::mat3& iA, const glm::mat3& iB) {
-      if (!c.rollReferenced) {
-        c.rollQA = a.previousOrientation;
-        if (b) c.rollQB = b->previousOrientation;
-        c.rollReferenced = true;
-      }
+      if (!c.rollReferenced) c.referRolling(a, b, true);
       glm::quat turn = a.orientation * glm::conjugate(c.rollQA);
       if (b) turn = turn * glm::conjugate(b->orientation * glm::conjugate(c.rollQB));
       // Small-angle rotation vector of the turn (either sign of the quaternion).
@@ -1629,12 +1633,9 @@ void PhysicsWorld::solveBodyContacts(float h, float remaining) {
       const float l = std::min(need, hold);
       if (a.movable()) moveAndTurn(a, glm::vec3(0.0f), -l * turnA);
       if (b && b->movable()) moveAndTurn(*b, glm::vec3(0.0f), l * turnB);
-      if (need > hold) {
-        // Rolling: the pose now is the reference from here on, so that a body that stops is
-        // held where it stops, not turned back to where it started rolling.
-        c.rollQA = a.orientation;
-        if (b) c.rollQB = b->orientation;
-      }
+      // Rolling: the pose now is the reference from here on, so that a body that stops is held
+      // where it stops, not turned back to where it started rolling.
+      if (need > hold) c.referRolling(a, b, false);
     };
     for (uint32_t ci = g.first; ci < g.end; ++ci) {
       RigidContact& c = bodyContacts_[ci];
