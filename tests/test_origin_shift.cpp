@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include "spheremesh/deforming_shape.h"
@@ -100,10 +101,6 @@ Scene build(sm::PhysicsWorld& w) {
   return s;
 }
 
-float distance(glm::vec3 a, glm::vec3 b) {
-  return glm::length(a - b);
-}
-
 }  // namespace
 
 // The scene stepped 30 steps, shifted by (2.5, -0.75, 1.25) (the tilted ground moves with it),
@@ -139,25 +136,26 @@ TEST(OriginShift, ShiftedWorldMovesAsTheUnshiftedOne) {
                         std::pair{a.slabOnGround, b.slabOnGround}, std::pair{a.rolling, b.rolling},
                         std::pair{a.pushed, b.pushed}, std::pair{a.post, b.post}}) {
     const sm::RigidBody &pa = plain.body(ia), &pb = shifted.body(ib);
-    EXPECT_LT(distance(pb.position + shift, pa.position), 1e-4f) << "body " << ia.index;
-    EXPECT_LT(distance(pb.linearVelocity, pa.linearVelocity), 3e-4f) << "body " << ia.index;
+    EXPECT_LT(glm::distance(pb.position + shift, pa.position), 1e-4f) << "body " << ia.index;
+    EXPECT_LT(glm::distance(pb.linearVelocity, pa.linearVelocity), 3e-4f) << "body " << ia.index;
     EXPECT_LT(glm::length(pb.orientation - pa.orientation), 1e-3f) << "body " << ia.index;
   }
-  EXPECT_LT(distance(shifted.body(b.slabOnIncline).position + shift, inclineSlabBefore), 2e-6f);
-  EXPECT_LT(distance(shifted.body(b.slabOnGround).position + shift, groundSlabBefore), 2e-6f);
+  EXPECT_LT(glm::distance(shifted.body(b.slabOnIncline).position + shift, inclineSlabBefore),
+            2e-6f);
+  EXPECT_LT(glm::distance(shifted.body(b.slabOnGround).position + shift, groundSlabBefore), 2e-6f);
   // The ball rolled down the slope and the sweeper pushed the other one along +z.
   EXPECT_GT(plain.body(a.rolling).position.x, 0.3f);
   EXPECT_GT(plain.body(a.pushed).position.z, 0.6f);
   const auto &ca = plain.cloth(a.cloth).particles, &cb = shifted.cloth(b.cloth).particles;
   float worst = 0.0f;
   for (size_t i = 0; i < ca.size(); ++i)
-    worst = std::max(worst, distance(cb.position[i] + shift, ca.position[i]));
+    worst = std::max(worst, glm::distance(cb.position[i] + shift, ca.position[i]));
   EXPECT_LT(worst, 5e-3f);
   // The cloth lies on the post (its top at 1.2 m; the ground below it at 0.4 m).
   EXPECT_GT(ca.position[ca.size() / 2 + 6].y, 1.0f);
   const auto &sa = plain.collider(a.sweeper).spheres, &sb = shifted.collider(b.sweeper).spheres;
   for (size_t i = 0; i < sa.size(); ++i)
-    EXPECT_LT(distance(sb[i].center + shift, sa[i].center), 1e-5f);
+    EXPECT_LT(glm::distance(sb[i].center + shift, sa[i].center), 1e-5f);
 }
 
 // A body coasting at 0.01 m/s 1 km from the origin (no gravity, no ground): a float position
