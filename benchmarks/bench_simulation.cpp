@@ -96,26 +96,26 @@ void buildPile(sm::PhysicsWorld& world, int n, const std::shared_ptr<const sm::S
   for (int i = 0; i < warmUp; ++i) world.step();  // 60: 1 s, the lower layers have landed
 }
 
-void BM_RigidPile(benchmark::State& state) {
-  const int n = int(state.range(0));
+// Steps a pile of @p n stars (buildPile(): @p warmUp steps first, arms of @p rollingResistance)
+// once per iteration, and reports its contacts and awake bodies.
+void stepPile(benchmark::State& state, int n, int warmUp, float rollingResistance) {
   sm::PhysicsWorld world;
   auto shape = std::make_shared<const sm::Shape>(starMesh());
-  buildPile(world, n, shape);
+  buildPile(world, n, shape, warmUp, rollingResistance);
   for (auto _ : state) world.step();
   state.counters["contacts"] = world.stats().rigidContacts;
   state.counters["awake"] = world.stats().awakeBodies;
+}
+
+void BM_RigidPile(benchmark::State& state) {
+  stepPile(state, int(state.range(0)), 60, 0.0f);
 }
 BENCHMARK(BM_RigidPile)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(30);
 
 // BM_RigidPile with a 0.5 mm rolling-resistance arm on every star: what the remedy for piles
 // that rock for good costs while the pile is awake (benchmarks/README.md, "Pile, ninth round").
 void BM_RigidPileRolling(benchmark::State& state) {
-  sm::PhysicsWorld world;
-  auto shape = std::make_shared<const sm::Shape>(starMesh());
-  buildPile(world, int(state.range(0)), shape, 60, 0.0005f);
-  for (auto _ : state) world.step();
-  state.counters["contacts"] = world.stats().rigidContacts;
-  state.counters["awake"] = world.stats().awakeBodies;
+  stepPile(state, int(state.range(0)), 60, 0.0005f);
 }
 BENCHMARK(BM_RigidPileRolling)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(30);
 
@@ -124,12 +124,7 @@ BENCHMARK(BM_RigidPileRolling)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterat
 // static friction's references were carried from step to step it crept on at a few mm/s and
 // never slept).
 void BM_RigidPileAfter(benchmark::State& state) {
-  sm::PhysicsWorld world;
-  auto shape = std::make_shared<const sm::Shape>(starMesh());
-  buildPile(world, 1000, shape, int(state.range(0)));
-  for (auto _ : state) world.step();
-  state.counters["contacts"] = world.stats().rigidContacts;
-  state.counters["awake"] = world.stats().awakeBodies;
+  stepPile(state, 1000, int(state.range(0)), 0.0f);
 }
 BENCHMARK(BM_RigidPileAfter)->Arg(0)->Arg(300)->Unit(benchmark::kMillisecond)->Iterations(30);
 
